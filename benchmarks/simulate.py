@@ -2,8 +2,9 @@
 
 The `sedan` preset with four passengers (46 states), 20 s at 1 kHz on an ISO 8608 class C road
 at 20 m/s. Every method gets the same discrete inputs. Timed: ridelab's `simulate_inputs`
-(discretisation, kernel and all 107 outputs; and with 5 outputs selected, as a study of a few
-signals would), `scipy.signal.lsim`, `control.forced_response`,
+(discretisation and kernel, to a result whose every signal is computed when first asked for;
+the same on one thread and with the discretisation not cached; then with all 103 outputs
+materialised; and with 5 outputs selected), `scipy.signal.lsim`, `control.forced_response`,
 `scipy.integrate.solve_ivp` (RK45, rtol 1e-6). Then the nonlinear run (tyre lift-off and bump
 stops active) against a `solve_ivp` reference (rtol 1e-9) of the same nonlinear model, on the
 preset's road and on a rough road that engages the nonlinear elements; then a batch of 1,000
@@ -27,13 +28,21 @@ import sys
 import time
 
 import control
+import numba
 import numpy as np
 import scipy.integrate
 import scipy.signal
 
 import ridelab
 from ridelab.roads import parse_road, wheel_inputs
-from ridelab.simulation import Variant, simulate_batch, simulate_inputs, time_grid, vehicle_wheels
+from ridelab.simulation import (
+    Variant,
+    engine,
+    simulate_batch,
+    simulate_inputs,
+    time_grid,
+    vehicle_wheels,
+)
 from ridelab.simulation.engine import _Split, prepare
 from ridelab.simulation.kernel import run
 
@@ -113,12 +122,21 @@ def speed_figures(repeat: int) -> dict:
     simulate_inputs(lin, t, signals)  # compile / load the kernel
     t_lin, res = _timed(lambda: simulate_inputs(lin, t, signals), repeat)
     few = ["body.a", "seat.fl.a", "head.fl.a", "susp.fl.travel", "tire.fl.load"]
-    prep = prepare(lin, t, signals)
-    forcing = prep.forcing()
-    X = np.empty((t.size, len(lin.states)))
-    H = np.empty((t.size, prep.split.iheld.size))
-    t_kernel, _ = _timed(lambda: run(prep.phi, prep.partner, prep.gh, forcing, prep.E, prep.x0,
-                                     **prep.arrays, x_out=X, h_out=H), repeat)
+    t_all, _ = _timed(lambda: simulate_inputs(lin, t, signals).signals.compute(), repeat)
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    t_one, _ = _timed(lambda: simulate_inputs(lin, t, signals), repeat)
+    numba.set_num_threads(threads)
+
+    def cold():
+        engine._modal_form_of.cache_clear()
+        return simulate_inputs(lin, t, signals)
+
+    t_cold, _ = _timed(cold, repeat)
+    t_prep, prep = _timed(lambda: prepare(lin, t, signals), repeat)
+    args = prep.kernel_args()
+    Z = np.empty((t.size, prep.width))
+    t_kernel, _ = _timed(lambda: run(**args, z_out=Z), repeat)
     t_few, _ = _timed(lambda: simulate_inputs(lin, t, signals, outputs=few), repeat)
     t_lsim, lsim_out = _timed(lambda: scipy.signal.lsim((lin.A, lin.B, lin.C, lin.D), U, t),
                               repeat)
@@ -142,12 +160,24 @@ def speed_figures(repeat: int) -> dict:
     simulate_inputs(nl_model, t, signals, params=car.params)
     t_nl, res_nl = _timed(lambda: simulate_inputs(nl_model, t, signals, params=car.params),
                           repeat)
+    rough = car.modified({"suspension.front.travel_limit": 0.03,
+                          "suspension.rear.travel_limit": 0.03})
+    _, rough_signals = _inputs(rough, "iso8608:E,seed=1", 20.0, 1e-3)
+    rough_model = rough.simulation_model()
+    t_engaged, _ = _timed(lambda: simulate_inputs(rough_model, t, rough_signals,
+                                                  params=rough.params), repeat)
     return {
         "states": len(lin.states), "steps": int(t.size),
+        "ridelab_nonlinear_engaged_s": t_engaged,
+        "nonlinear_engaged_over_linear": t_engaged / t_lin,
         "ridelab_linear_s": t_lin, "lsim_s": t_lsim, "forced_response_s": t_ctrl,
         "solve_ivp_rk45_s": t_rk, "ridelab_nonlinear_s": t_nl,
+        "ridelab_linear_one_thread_s": t_one, "ratio_vs_lsim_one_thread": t_lsim / t_one,
+        "ridelab_linear_uncached_s": t_cold, "ratio_vs_lsim_uncached": t_lsim / t_cold,
+        "ridelab_linear_all_outputs_s": t_all, "ratio_vs_lsim_all_outputs": t_lsim / t_all,
+        "ridelab_prepare_s": t_prep,
         "ridelab_linear_5_outputs_s": t_few, "ratio_vs_lsim_5_outputs": t_lsim / t_few,
-        "ridelab_recursion_only_s": t_kernel, "ratio_vs_lsim_recursion_only": t_lsim / t_kernel,
+        "ridelab_general_kernel_s": t_kernel, "ratio_vs_lsim_general_kernel": t_lsim / t_kernel,
         "ratio_vs_lsim": t_lsim / t_lin, "ratio_vs_forced_response": t_ctrl / t_lin,
         "ratio_vs_solve_ivp": t_rk / t_lin, "nonlinear_over_linear": t_nl / t_lin,
         "max_rel_diff_vs_lsim": lsim_err,

@@ -302,6 +302,8 @@ def test_selected_outputs_equal_the_full_run():
                    outputs=["seat.fl.a", "tire.rr.load", "act.fl.force"])
     assert set(few.names) == {"seat.fl.a", "tire.rr.load", "tire.rr.total_load", "act.fl.force"
                               } | {n for n in full.names if n.startswith(("road.", "load."))}
-    assert_allclose(few["seat.fl.a"], full["seat.fl.a"], rtol=1e-12, atol=1e-15)
+    # the same history, a product summed in another order: round-off of the signal's scale
+    scale = np.max(np.abs(full["seat.fl.a"]))
+    assert_allclose(few["seat.fl.a"], full["seat.fl.a"], rtol=0, atol=1e-12 * scale)
     with pytest.raises(ridelab.InputError, match=r"seat\.fl\.q"):
         simulate(car, road="bump", duration=0.5, outputs=["seat.fl.q"])

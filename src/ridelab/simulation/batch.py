@@ -88,43 +88,28 @@ _PER_VARIANT = ("tyre_rows", "tyre_de", "tyre_static", "tyre_on", "tyre_h", "bs_
 
 
 @nb.njit(parallel=True, cache=True)
-def _run_batch(phi, partner, gh, g1m, g2, E, road, x0, tyre_rows, tyre_de, tyre_static, tyre_on,
+def _run_batch(phi, partner, gh, ga, gb, E, road, x0, tyre_rows, tyre_de, tyre_static, tyre_on,
                tyre_h, bs_rows, bs_de, bs_limit, bs_k, bs_h, act_kind, act_h, act_alpha,
                act_rate, act_lo, act_hi, act_cnom, act_vrows, act_vde, act_init, act_delay,
-               meas_rows, meas_de, meas_h, ctrl_every, ctrl_kind, ctrl_p, xc0, cmd_act, C, De,
-               Dh, peak, sumsq, status):  # pragma: no cover - compiled
+               meas_rows, meas_de, meas_h, ctrl_every, ctrl_kind, ctrl_p, xc0, cmd_act, W,
+               peak, sumsq, status):  # pragma: no cover - compiled
     nvar = phi.shape[0]
-    nt, ne = E.shape[1], E.shape[2]
-    nx = phi.shape[1]
-    nh = gh.shape[2]
-    ny = C.shape[1]
+    nt = E.shape[1]
+    nz, ny = W.shape[2], W.shape[1]
     for v in nb.prange(nvar):
-        ev = E[road[v]]
-        forcing = np.zeros((nt, nx))
-        for k in range(nt - 1):
-            for i in range(nx):
-                acc = 0.0
-                for j in range(ne):
-                    acc += g1m[v, i, j] * ev[k, j] + g2[v, i, j] * ev[k + 1, j]
-                forcing[k, i] = acc
-        X = np.empty((nt, nx))
-        H = np.empty((nt, nh))
-        status[v] = run(phi[v], partner[v], gh[v], forcing, ev, x0[v], tyre_rows[v], tyre_de[v],
-                        tyre_static[v], tyre_on[v], tyre_h[v], bs_rows[v], bs_de[v],
-                        bs_limit[v], bs_k[v], bs_h[v], act_kind[v], act_h[v], act_alpha[v],
-                        act_rate[v], act_lo[v], act_hi[v], act_cnom[v], act_vrows[v],
-                        act_vde[v], act_init[v], act_delay[v], meas_rows[v], meas_de[v],
-                        meas_h[v], ctrl_every[v], ctrl_kind[v], ctrl_p[v], xc0[v], cmd_act[v],
-                        X, H)
+        Z = np.empty((nt, nz))
+        status[v] = run(phi[v], partner[v], gh[v], ga[v], gb[v], E[road[v]], x0[v],
+                        tyre_rows[v], tyre_de[v], tyre_static[v], tyre_on[v], tyre_h[v],
+                        bs_rows[v], bs_de[v], bs_limit[v], bs_k[v], bs_h[v], act_kind[v],
+                        act_h[v], act_alpha[v], act_rate[v], act_lo[v], act_hi[v],
+                        act_cnom[v], act_vrows[v], act_vde[v], act_init[v], act_delay[v],
+                        meas_rows[v], meas_de[v], meas_h[v], ctrl_every[v], ctrl_kind[v],
+                        ctrl_p[v], xc0[v], cmd_act[v], Z)
         for k in range(nt):
             for i in range(ny):
                 y = 0.0
-                for j in range(nx):
-                    y += C[v, i, j] * X[k, j]
-                for j in range(ne):
-                    y += De[v, i, j] * ev[k, j]
-                for j in range(nh):
-                    y += Dh[v, i, j] * H[k, j]
+                for j in range(nz):
+                    y += W[v, i, j] * Z[k, j]
                 a = abs(y)
                 if a > peak[v, i]:
                     peak[v, i] = a
@@ -138,19 +123,12 @@ def _signature(p: Prepared) -> tuple:
 
 def _stack(group: list[Prepared], road: np.ndarray,
            E: list[np.ndarray]) -> dict[str, np.ndarray]:
-    first = group[0]
     out = {name: np.ascontiguousarray(np.stack([np.asarray(p.arrays[name]) for p in group]))
            for name in _PER_VARIANT}
-    split = first.split
-    out.update(
-        phi=np.stack([p.phi for p in group]), gh=np.stack([p.gh for p in group]),
-        partner=np.stack([p.partner for p in group]),
-        g1m=np.stack([p.g1 - p.g2 for p in group]), g2=np.stack([p.g2 for p in group]),
-        E=np.stack(E), road=road, x0=np.stack([p.x0 for p in group]),
-        C=np.stack([p.C for p in group]),
-        De=np.stack([np.ascontiguousarray(p.model.D[:, split.iexo]) for p in group]),
-        Dh=np.stack([np.ascontiguousarray(p.model.D[:, split.iheld]) for p in group]),
-    )
+    args = [p.kernel_args() for p in group]
+    out.update({name: np.stack([a[name] for a in args])
+                for name in ("phi", "partner", "gh", "ga", "gb", "x0")})
+    out.update(E=np.stack(E), road=road, W=np.stack([p.W for p in group]))
     return {k: np.ascontiguousarray(v) for k, v in out.items()}
 
 

@@ -9,11 +9,13 @@ dynamics (saturation, rate limit, first-order lag; semi-active damping bounds).
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numba
 import numpy as np
 import scipy.linalg
 
@@ -21,10 +23,12 @@ from .._version import __version__
 from ..errors import ComputationError, InputError
 from ..linear import LinearModel
 from ..params.vehicle import Corner, VehicleParams
-from .discrete import discretize
+from .discrete import Discretization, discretize, discretize_modal, warn_if_coarse
 from .hook import KernelController, as_kernel_controller
 from .kernel import ACT_FORCE, ACT_SEMI, ACT_VELOCITY, run
+from .linear_kernel import groups_of, run_linear
 from .result import SimResult
+from .signals import Signals
 
 __all__ = ["Prepared", "prepare", "simulate_inputs", "time_grid"]
 
@@ -127,7 +131,8 @@ def _exo_matrix(model: LinearModel, split: _Split, nt: int,
         if arr.shape != (nt,):
             raise InputError(f"input {name!r} has {arr.shape} samples, the time grid {nt}",
                              where="inputs")
-        if not np.all(np.isfinite(arr)):
+        # a finite sum is the quick test (a NaN or Inf makes it non-finite)
+        if not np.isfinite(arr.sum()) and not np.all(np.isfinite(arr)):
             raise InputError(f"input {name!r} has NaN or Inf values", where="inputs")
         E[:, split.exo.index(name)] = arr
     return E
@@ -245,7 +250,11 @@ def _controller_arrays(ctrl: KernelController, rows: _Rows, split: _Split,
 
 @dataclass(frozen=True)
 class Prepared:
-    """Everything the kernel needs for one run, and what turns its states into signals."""
+    """Everything the kernel needs for one run, and what turns its history into signals.
+
+    In modal coordinates ``x = T xi`` (``T`` not None) every matrix and row array is already
+    transformed; ``partner`` pairs the states of each complex mode.
+    """
 
     model: LinearModel
     time: np.ndarray
@@ -261,30 +270,24 @@ class Prepared:
     partner: np.ndarray
     T: np.ndarray | None = None
 
-    def forcing(self) -> np.ndarray:
-        """Exogenous forcing per step (first-order hold), shape (nt, nx): one matrix product
-        of ``[E[k], E[k+1]]`` with ``[G1 - G2, G2]``."""
-        out = np.zeros((self.time.size, self.phi.shape[0]))
-        if self.split.exo:
-            pairs = np.hstack([self.E[:-1], self.E[1:]])
-            np.matmul(pairs, np.vstack([(self.g1 - self.g2).T, self.g2.T]), out=out[:-1])
-        return out
+    def kernel_args(self) -> dict[str, Any]:
+        """The kernel's arguments (`ridelab.simulation.kernel.run`) but ``z_out``."""
+        return {"phi": self.phi, "partner": self.partner, "gh": self.gh,
+                "ga": np.ascontiguousarray((self.g1 - self.g2).T),
+                "gb": np.ascontiguousarray(self.g2.T), "E": self.E, "x0": self.x0,
+                **self.arrays}
 
     @property
-    def C(self) -> np.ndarray:
-        """Output matrix in the kernel's coordinates."""
-        return self.model.C if self.T is None else self.model.C @ self.T
+    def width(self) -> int:
+        """Columns of the kernel's history ``[x, e, h]``."""
+        return self.phi.shape[0] + self.split.iexo.size + self.split.iheld.size
 
-    def outputs(self, X: np.ndarray, H: np.ndarray, index: np.ndarray | None = None
-                ) -> np.ndarray:
-        """Model outputs, one row per output, shape (ny, nt) (or only the rows ``index``):
-        one matrix product of ``[C, D_exo, D_held]`` with ``[X, E, H]``."""
-        C, D = self.C, self.model.D
-        if index is not None:
-            C, D = C[index], D[index]
-        W = np.hstack([C, D[:, self.split.iexo], D[:, self.split.iheld]])
-        with np.errstate(invalid="ignore", over="ignore"):  # a diverged run is reported
-            return W @ np.hstack([X, self.E, H]).T
+    @property
+    def W(self) -> np.ndarray:
+        """Output rows on the kernel's history: ``[C, D_exo, D_held]``, shape (ny, width)."""
+        C = self.model.C if self.T is None else self.model.C @ self.T
+        D = self.model.D
+        return np.hstack([C, D[:, self.split.iexo], D[:, self.split.iheld]])
 
 
 def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.ndarray], *,
@@ -299,53 +302,88 @@ def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.nda
     dt = _check_time(time)
     split = _Split.of(model)
     E = _exo_matrix(model, split, time.size, exogenous)
-    disc = discretize(model.A, model.B[:, split.iexo], model.B[:, split.iheld], dt)
     rows = _Rows(model, split)
     corners = {c.name: c for c in params.corners} if params else None
     if corners is None and any(u.startswith("nl.") for u in split.held):
         raise InputError("a model with nonlinear-element inputs needs the vehicle's params")
     arrays = {**_tyres_and_stops(rows, split, corners or {}, model),
               **_actuators(rows, split, corners, dt)}
-    _check_stop_stability(disc.phi, disc.gh, arrays, dt)
     ctrl = as_kernel_controller(controller, model, dt)
     arrays.update(_controller_arrays(ctrl, rows, split, dt))
     state = np.zeros(len(model.states)) if x0 is None else np.asarray(x0, float).copy()
-    p = Prepared(model, time, split, E, disc.phi, disc.g1, disc.g2,
-                 np.ascontiguousarray(disc.gh), state, arrays, ctrl.name,
-                 np.zeros(0, np.int64))
-    return _modal(p) if modal else p
+    Be, Bh = model.B[:, split.iexo], model.B[:, split.iheld]
+    modal_form = _modal_form(model.A, Be, Bh, dt) if modal else None
+    if modal_form is not None:
+        disc, T, partner, fastest = modal_form
+        warn_if_coarse(fastest, dt)
+        for name in _ROW_ARRAYS:
+            arrays[name] = np.ascontiguousarray(arrays[name] @ T)
+        p = Prepared(model, time, split, E, disc.phi, disc.g1, disc.g2, disc.gh,
+                     np.linalg.solve(T, state), arrays, ctrl.name, partner, T)
+        _check_stop_stability(p.phi, p.gh, arrays, dt)
+        return p
+    disc = discretize(model.A, Be, Bh, dt)
+    _check_stop_stability(disc.phi, disc.gh, arrays, dt)
+    return Prepared(model, time, split, E, disc.phi, disc.g1, disc.g2, disc.gh, state, arrays,
+                    ctrl.name, np.zeros(0, np.int64))
 
 
 _ROW_ARRAYS = ("tyre_rows", "bs_rows", "act_vrows", "meas_rows")
+_MAX_MODAL_COND = 1e6  # above this the modal transform loses more than 1e-10 of accuracy
 
 
-def _modal(p: Prepared) -> Prepared:
-    """The same run in real modal coordinates ``x = T xi`` (block-diagonal ``phi``), or ``p``
-    unchanged when A's eigenvectors are ill-conditioned (cond > 1e6) or the transformed
-    ``phi`` is not block diagonal to round-off."""
-    w, v = np.linalg.eig(p.model.A)
-    wr, T = scipy.linalg.cdf2rdf(w, v)
-    if not np.all(np.isfinite(T)) or np.linalg.cond(T) > 1e6:
-        return p
-    Ti = np.linalg.inv(T)
-    phi = Ti @ p.phi @ T
-    partner = np.arange(len(w))
-    for i in range(len(w) - 1):
+_Modal = tuple[Discretization, np.ndarray, np.ndarray, float]
+
+
+def _modal_form(A: np.ndarray, Be: np.ndarray, Bh: np.ndarray, dt: float) -> _Modal | None:
+    """The discretisation in real modal coordinates ``x = T xi`` (`discretize_modal`), T,
+    each state's partner in its 2 x 2 block, and the fastest mode [rad/s]; None when A's
+    eigenvectors are ill-conditioned or ``phi`` comes out not block diagonal. Cached by the
+    matrices' values and dt (a study runs one model many times); the arrays are read-only."""
+    mats = [np.ascontiguousarray(m, dtype=float) for m in (A, Be, Bh)]
+    return _modal_form_of(A.shape[0], Be.shape[1], Bh.shape[1], float(dt),
+                          b"".join(m.tobytes() for m in mats))
+
+
+@functools.lru_cache(maxsize=16)
+def _modal_form_of(nx: int, ne: int, nh: int, dt: float, data: bytes) -> _Modal | None:
+    if nx == 0:
+        return None
+    flat = np.frombuffer(data)
+    A = flat[: nx * nx].reshape(nx, nx)
+    Be = flat[nx * nx: nx * (nx + ne)].reshape(nx, ne)
+    Bh = flat[nx * (nx + ne):].reshape(nx, nh)
+    w, V = np.linalg.eig(A)
+    if not (np.all(np.isfinite(w)) and np.all(np.isfinite(V))):
+        return None
+    wr, T = scipy.linalg.cdf2rdf(w, V)
+    if np.linalg.cond(V) > _MAX_MODAL_COND or np.linalg.cond(T) > _MAX_MODAL_COND:
+        return None
+    partner = np.arange(nx)
+    for i in range(nx - 1):
         if wr[i, i + 1] != 0.0:
             partner[i], partner[i + 1] = i + 1, i
+    disc = discretize_modal(w.astype(complex), V.astype(complex), T, Be, Bh, dt)
+    phi = _block_diagonal(disc.phi, partner)
+    if phi is None:
+        return None
+    disc = dataclasses.replace(disc, phi=phi)
+    partner = partner.astype(np.int64)
+    for arr in (T, partner, disc.phi, disc.g1, disc.g2, disc.gh):
+        arr.flags.writeable = False
+    return disc, T, partner, float(np.max(np.abs(w)))
+
+
+def _block_diagonal(phi: np.ndarray, partner: np.ndarray) -> np.ndarray | None:
+    """``phi`` with its round-off outside the 2 x 2 blocks removed, or None when it is not
+    block diagonal to round-off."""
+    n = phi.shape[0]
     mask = np.zeros_like(phi, dtype=bool)
-    mask[np.arange(len(w)), partner] = True
-    mask[np.diag_indices(len(w))] = True
+    mask[np.arange(n), partner] = True
+    mask[np.diag_indices(n)] = True
     if np.max(np.abs(phi[~mask]), initial=0.0) > 1e-12 * max(np.max(np.abs(phi)), 1.0):
-        return p
-    phi = np.where(mask, phi, 0.0)
-    arrays = dict(p.arrays)
-    for name in _ROW_ARRAYS:
-        arrays[name] = np.ascontiguousarray(arrays[name] @ T)
-    return dataclasses.replace(
-        p, phi=np.ascontiguousarray(phi), g1=Ti @ p.g1, g2=Ti @ p.g2,
-        gh=np.ascontiguousarray(Ti @ p.gh), x0=Ti @ p.x0, arrays=arrays,
-        partner=partner.astype(np.int64), T=T)
+        return None
+    return np.ascontiguousarray(np.where(mask, phi, 0.0))
 
 
 def simulate_inputs(model: LinearModel, time: np.ndarray,
@@ -375,46 +413,102 @@ def simulate_inputs(model: LinearModel, time: np.ndarray,
         the outputs to compute (default all); actuator power and energy, and total tyre
         loads, come with their source signals.
     """
-    index = None if outputs is None else np.array([model.output_index(n) for n in outputs])
+    names = model.outputs if outputs is None else tuple(outputs)
+    for name in names:
+        model.output_index(name)  # an unknown name fails before the run
     p = prepare(model, time, exogenous, params=params, controller=controller, x0=x0)
-    X = np.empty((p.time.size, len(model.states)))
-    H = np.empty((p.time.size, p.split.iheld.size))
-    bad = run(p.phi, p.partner, p.gh, p.forcing(), p.E, p.x0, **p.arrays, x_out=X, h_out=H)
+    Z = np.empty((p.time.size, p.width))
+    bad = _run(p, Z)
+    W = p.W
     if bad >= 0:
-        _report_non_finite(model, p.outputs(X, H), p.time, bad)
-    Y = p.outputs(X, H, index)
+        with np.errstate(invalid="ignore", over="ignore"):
+            _report_non_finite(model, W @ Z[bad], p.time, bad)
     meta = {"vehicle": model.name, "dt": float(p.time[1] - p.time[0]),
             "duration": float(p.time[-1]), "controller": p.controller, "ridelab": __version__,
             **(metadata or {})}
-    names = model.outputs if outputs is None else tuple(outputs)
-    return _result(model, names, p.time, Y, p.E, p.split, meta)
+    signals = _signals(model, names, W, Z, p.split, p.time)
+    if outputs is not None:
+        signals.compute(names)
+    return SimResult(p.time, signals, _units(model, signals), meta)
 
 
-def _report_non_finite(model: LinearModel, Y: np.ndarray, time: np.ndarray, k: int) -> None:
-    row = Y[:, k]
+def _run(p: Prepared, Z: np.ndarray) -> int:
+    """Run the kernel into the history ``Z``; return the first non-finite step, or -1.
+
+    Without a commanded actuator the run is linear until a nonlinear element engages (a tyre
+    leaves the ground, a bump stop is reached): the parallel modal kernel runs it, and the
+    general kernel takes over from the step before the first engagement, if there is one.
+    """
+    args = p.kernel_args()
+    if not (p.partner.size and args["cmd_act"].size == 0):
+        return run(**args, z_out=Z)
+    cuts = groups_of(p.partner, numba.get_num_threads())
+    rows, lo, hi = _engagement(p)
+    bad, first = run_linear(p.phi, p.partner, cuts, args["ga"], args["gb"], p.E, p.x0, rows,
+                            lo, hi, Z)
+    if first < 0 or 0 <= bad < first:
+        return bad
+    k0 = max(first - 1, 0)
+    nx = p.phi.shape[0]
+    bad = run(**{**args, "E": p.E[k0:], "x0": Z[k0, :nx].copy()}, z_out=Z[k0:])
+    return bad + k0 if bad >= 0 else -1
+
+
+def _engagement(p: Prepared) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rows on the history ``[x, e, h]`` and the intervals inside which each nonlinear
+    element stays idle: tyre load above minus the static load (lift-off on), bump-stop travel
+    within the travel limit."""
+    a = p.arrays
+    on = a["tyre_on"]
+    n_tyres = int(np.count_nonzero(on))
+    nx, ne = p.phi.shape[0], p.split.iexo.size
+    rows = np.zeros((n_tyres + a["bs_h"].size, p.width))
+    rows[:, :nx] = np.vstack([a["tyre_rows"][on], a["bs_rows"]])
+    rows[:, nx: nx + ne] = np.vstack([a["tyre_de"][on], a["bs_de"]])
+    lo = np.concatenate([-a["tyre_static"][on], -a["bs_limit"]])
+    hi = np.concatenate([np.full(n_tyres, np.inf), a["bs_limit"]])
+    return rows, lo, hi
+
+
+def _report_non_finite(model: LinearModel, row: np.ndarray, time: np.ndarray, k: int) -> None:
     bad = [n for n, v in zip(model.outputs, row, strict=True) if not np.isfinite(v)]
     raise ComputationError(f"the simulation became non-finite at t = {time[k]:.6g} s "
                            f"(first signal: {bad[0] if bad else model.states[0]}); the "
                            "closed loop may be unstable or dt too coarse")
 
 
-def _result(model: LinearModel, names: Sequence[str], time: np.ndarray, Y: np.ndarray,
-            E: np.ndarray, split: _Split, meta: Mapping[str, Any]) -> SimResult:
-    signals = {n: Y[i] for i, n in enumerate(names)}  # contiguous rows
-    for i, n in enumerate(split.exo):
-        signals[n] = np.ascontiguousarray(E[:, i])  # a few road inputs
-    units = dict(model.units)
-    for n in list(signals):
+def _signals(model: LinearModel, names: Sequence[str], W: np.ndarray, Z: np.ndarray,
+             split: _Split, time: np.ndarray) -> Signals:
+    """The run's signals, computed from the history on demand: outputs, the exogenous inputs,
+    and the derived actuator power and energy and total tyre loads."""
+    index = {n: i for i, n in enumerate(model.outputs)}
+    rows = {n: W[index[n]] for n in names}
+    nx = len(model.states)
+    for i, n in enumerate(split.exo):  # the inputs: columns of the history
+        rows[n] = np.zeros(W.shape[1])
+        rows[n][nx + i] = 1.0
+    steps = np.diff(time)
+
+    def energy(power: np.ndarray) -> np.ndarray:
+        return np.concatenate(([0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * steps)))
+
+    derived: dict[str, Any] = {}
+    for n in rows:
         if n.startswith("act.") and n.endswith(".force") and \
-                n[: -len("force")] + "velocity" in signals:
+                n[: -len("force")] + "velocity" in rows:
             base = n[: -len(".force")]
-            power = signals[n] * signals[f"{base}.velocity"]
-            signals[f"{base}.power"] = power
-            signals[f"{base}.energy"] = np.concatenate(
-                ([0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(time))))
-            units[f"{base}.power"], units[f"{base}.energy"] = "W", "J"
+            derived[f"{base}.power"] = ((n, f"{base}.velocity"), np.multiply)
+            derived[f"{base}.energy"] = ((f"{base}.power",), energy)
         if n.startswith("tire.") and n.endswith(".load") and not n.endswith("total_load"):
-            static = model.static[n.replace(".load", ".static_load")]
-            signals[n.replace(".load", ".total_load")] = static + signals[n]
-            units[n.replace(".load", ".total_load")] = "N"
-    return SimResult(time, signals, units, meta)
+            static = float(model.static[n.replace(".load", ".static_load")])
+            derived[n.replace(".load", ".total_load")] = ((n,), functools.partial(np.add, static))
+    return Signals(history=Z, rows=rows, derived=derived)
+
+
+def _units(model: LinearModel, signals: Signals) -> dict[str, str]:
+    units = dict(model.units)
+    for n in signals:
+        for suffix, unit in ((".power", "W"), (".energy", "J"), (".total_load", "N")):
+            if n.endswith(suffix):
+                units[n] = unit
+    return units

@@ -1,7 +1,7 @@
 """The compiled fixed-step recursion (numba).
 
-One kernel runs every simulation: ``x[k+1] = Phi x[k] + F[k] + Gh h[k]`` where ``F`` is the
-precomputed exogenous forcing (roads and loads, first-order hold) and ``h`` the held inputs
+One kernel runs every simulation: ``x[k+1] = Phi x[k] + Ga e[k] + Gb e[k+1] + Gh h[k]`` where
+``e`` are the exogenous inputs (roads and loads, first-order hold) and ``h`` the held inputs
 (zero-order hold over one step): actuator forces or velocities, and the correction forces of
 the nonlinear elements (unilateral tyres, bump stops), these averaged with their value at the
 predicted next state (trapezoidal, second order in the step). Each actuator follows its command
@@ -10,7 +10,8 @@ order; a semi-active damper's command is its damping coefficient. The controller
 its own sample rate on the measurements it declares; its law is chosen by an integer
 (`ridelab.simulation.laws`), so the compiled kernel is cached on disk once for all controllers.
 
-All arrays are C-contiguous float64 (int64 for indices), prepared by `ridelab.simulate.plan`.
+All arrays are C-contiguous float64 (int64 for indices), prepared by
+`ridelab.simulation.engine.prepare`.
 """
 
 from __future__ import annotations
@@ -23,11 +24,34 @@ from .laws import step as _law_step
 __all__ = ["ACT_FORCE", "ACT_SEMI", "ACT_VELOCITY", "run"]
 
 ACT_FORCE, ACT_VELOCITY, ACT_SEMI = 0, 1, 2
+_BLOCK = 256  # steps of exogenous forcing computed together (in cache: 256 x nx doubles)
+_CHECK_EVERY = 32  # steps between checks that the state is finite
+_REASSOC = {"reassoc", "contract"}  # vectorised sums; NaN and Inf keep their meaning
 
 
-@nb.njit(cache=True, inline="always")
+@nb.njit(cache=True)
+def _diverged(z_out, x, E, h, nx, ne, nh, k, back):  # pragma: no cover - compiled
+    """Store step k's state ``x`` (not finite), fill later steps with NaN, and return the first
+    of the steps ``k - back + 1 .. k`` whose state is not finite."""
+    row = z_out[k]
+    for i in range(nx):
+        row[i] = x[i]
+    for j in range(ne):
+        row[nx + j] = E[k, j]
+    for j in range(nh):
+        row[nx + ne + j] = h[j]
+    z_out[k + 1:] = np.nan
+    for kk in range(max(0, k - back + 1), k + 1):
+        for i in range(nx):
+            if not np.isfinite(z_out[kk, i]):
+                return kk
+    return k
+
+
+@nb.njit(cache=True, fastmath=_REASSOC)
 def _dot(a, b):  # pragma: no cover - compiled
-    """Dot product of two short vectors (a loop: numba's ``@`` calls BLAS, ~100 ns a call)."""
+    """Dot product of two short vectors (a loop: numba's ``@`` calls BLAS, ~100 ns a call;
+    reassociated, so the sum is vectorised)."""
     acc = 0.0
     for i in range(a.size):
         acc += a[i] * b[i]
@@ -58,24 +82,39 @@ def _element_forces(h, x, e, tyre_rows, tyre_de, tyre_static, tyre_on, tyre_h, b
 
 
 @nb.njit(cache=True)
-def run(phi, partner, gh, forcing, E, x0,
+def run(phi, partner, gh, ga, gb, E, x0,
         tyre_rows, tyre_de, tyre_static, tyre_on, tyre_h,
         bs_rows, bs_de, bs_limit, bs_k, bs_h,
         act_kind, act_h, act_alpha, act_rate, act_lo, act_hi, act_cnom, act_vrows, act_vde,
         act_init, act_delay, meas_rows, meas_de, meas_h, ctrl_every, ctrl_kind, ctrl_p, xc0,
-        cmd_act, x_out, h_out):  # pragma: no cover - compiled
-    """Run the recursion; fill ``x_out`` (nt, nx) and ``h_out`` (nt, nh).
+        cmd_act, z_out):  # pragma: no cover - compiled
+    """Run the recursion; fill ``z_out`` (nt, nx + ne + nh) with ``[x[k], e[k], h[k]]``.
 
-    ``E`` (nt, ne) holds the exogenous inputs; the ``*_de`` rows read them. With a non-empty
-    ``partner`` (modal coordinates) ``phi`` is block diagonal: state i couples only with
-    ``partner[i]`` (itself for a real eigenvalue), two multiplications per state and step.
+    ``E`` (nt, ne) holds the exogenous inputs; ``ga``, ``gb`` (ne, nx) are the transposed
+    first-order-hold matrices ``G1 - G2`` and ``G2``; the ``*_de`` rows read ``E``. With a
+    non-empty ``partner`` (modal coordinates) ``phi`` is block diagonal: state i couples only
+    with ``partner[i]`` (itself for a real eigenvalue), two multiplications per state and step.
 
     Returns the first step whose state is not finite, or -1 when every step is finite.
     """
-    nt = forcing.shape[0]
+    nt, ne = E.shape
     nx, nh = gh.shape
     phi_t = np.ascontiguousarray(phi.T)
     gh_t = np.ascontiguousarray(gh.T)
+    modal = partner.size > 0
+    diag = np.zeros(nx)
+    off = np.zeros(nx)
+    n_blocks = 0
+    for i in range(partner.size):
+        diag[i] = phi[i, i]
+        off[i] = phi[i, partner[i]] if partner[i] != i else 0.0
+        n_blocks += partner[i] == i + 1
+    firsts = np.empty(n_blocks, np.int64)  # each 2 x 2 block's first state
+    n_blocks = 0
+    for i in range(partner.size):
+        if partner[i] == i + 1:
+            firsts[n_blocks] = i
+            n_blocks += 1
     x = x0.copy()
     xn = np.zeros(nx)
     h = np.zeros(nh)
@@ -87,12 +126,15 @@ def run(phi, partner, gh, forcing, E, x0,
     elements = np.concatenate((tyre_h, bs_h))
     n_elements = elements.size
     h_next = np.zeros(nh)
+    # the forcing ga e[k] + gb e[k+1] of _BLOCK steps at a time, one matrix product each
+    g = np.vstack((ga, gb))
+    pairs = np.zeros((_BLOCK, 2 * ne))
+    forcing = np.zeros((_BLOCK, nx))
     reuse = False
     commanded = cmd_act.size > 0
     ring = 1 + (act_delay.max() if act_delay.size else 0)
     pending = np.empty((ring, act_init.size))  # commands waiting out the dead time
     for k in range(nt):
-        x_out[k] = x
         if k % ctrl_every == 0 and cmd_act.size > 0:
             for i in range(y.size):
                 y[i] = _dot(meas_rows[i], x) + _dot(meas_de[i], E[k]) + _dot(meas_h[i], h)
@@ -113,21 +155,37 @@ def run(phi, partner, gh, forcing, E, x0,
         if reuse:  # the prediction made at the last step is this step's state exactly
             for j in elements:
                 h[j] = h_next[j]
-        else:
+        elif n_elements:
             _element_forces(h, x, E[k], tyre_rows, tyre_de, tyre_static, tyre_on, tyre_h,
                             bs_rows, bs_de, bs_limit, bs_k, bs_h)
         reuse = False
-        h_out[k] = h
+        row = z_out[k]
+        for i in range(nx):
+            row[i] = x[i]
+        for j in range(ne):
+            row[nx + j] = E[k, j]
+        for j in range(nh):
+            row[nx + ne + j] = h[j]
         if k + 1 < nt:
-            # x_next = phi x + forcing + gh h
-            if partner.size:  # modal form: phi couples each state with one partner at most
+            # x_next = phi x + ga e[k] + gb e[k+1] + gh h
+            b = k % _BLOCK
+            if b == 0 and ne > 0:
+                m = min(_BLOCK, nt - 1 - k)
+                for r in range(m):
+                    for j in range(ne):
+                        pairs[r, j] = E[k + r, j]
+                        pairs[r, ne + j] = E[k + r + 1, j]
+                np.dot(pairs, g, forcing)
+            f = forcing[b]
+            if modal:  # phi couples each state with one partner at most
                 for i in range(nx):
-                    j = partner[i]
-                    xn[i] = forcing[k, i] + phi[i, i] * x[i] + (phi[i, j] * x[j] if j != i
-                                                                 else 0.0)
+                    xn[i] = f[i] + diag[i] * x[i]
+                for i in firsts:  # the couplings within each 2 x 2 block
+                    xn[i] += off[i] * x[i + 1]
+                    xn[i + 1] += off[i + 1] * x[i]
             else:  # dense, column by column (contiguous: phi_t = phi.T)
                 for i in range(nx):
-                    xn[i] = forcing[k, i]
+                    xn[i] = f[i]
                 for j in range(nx):
                     xj = x[j]
                     for i in range(nx):
@@ -148,12 +206,10 @@ def run(phi, partner, gh, forcing, E, x0,
                         for i in range(nx):
                             xn[i] += gh_t[j, i] * d
             x, xn = xn, x
-            total = 0.0
-            for i in range(nx):
-                total += x[i]
-            if not np.isfinite(total):
-                x_out[k + 1] = x
-                for kk in range(k + 2, nt):
-                    x_out[kk] = np.nan
-                return k + 1
+            if (k + 1) % _CHECK_EVERY == 0 or k + 2 == nt:
+                total = 0.0
+                for i in range(nx):
+                    total += x[i]
+                if not np.isfinite(total):  # non-finite stays non-finite: find the first
+                    return _diverged(z_out, x, E, h, nx, ne, nh, k + 1, _CHECK_EVERY)
     return -1

@@ -14,6 +14,7 @@ import numpy as np
 from ..errors import InputError
 from ..fileio import atomic_path, atomic_write_text
 from ..linear import unknown_name
+from .signals import Signals
 
 __all__ = ["SimResult"]
 
@@ -26,10 +27,11 @@ class SimResult:
     ----------
     time : ndarray
         [s], uniform.
-    signals : dict of str to ndarray
+    signals : Signals
         every output of the model (`conventions.md` names), the road inputs, actuator power
         ``act.<c>.power`` [W] (positive = supplied) and energy ``act.<c>.energy`` [J], total
-        tyre loads ``tire.<c>.total_load`` [N].
+        tyre loads ``tire.<c>.total_load`` [N]. A mapping of name to array; outputs are
+        computed from the stored states when first asked for (a plain dict is converted).
     units : dict of str to str
     metadata : dict
         vehicle, road spec and seed, speed, dt, duration, controller, ridelab version.
@@ -42,6 +44,10 @@ class SimResult:
     units: Mapping[str, str] = field(default_factory=dict)
     metadata: Mapping[str, Any] = field(default_factory=dict)
     vehicle: Any = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.signals, Signals):
+            object.__setattr__(self, "signals", Signals(dict(self.signals)))
 
     def __getitem__(self, name: str) -> np.ndarray:
         try:
@@ -66,9 +72,14 @@ class SimResult:
         x = self[name]
         return float(np.sqrt(np.mean(x * x)))
 
+    def _compute(self, names: Sequence[str]) -> None:
+        """Compute the signals ``names`` together (one matrix product for the outputs)."""
+        self.signals.compute(names)  # type: ignore[attr-defined]
+
     def metrics(self, names: Iterable[str] | None = None) -> dict[str, dict[str, float]]:
         """``{"peak": {name: value}, "rms": {name: value}}`` for the given (default all)."""
         chosen = list(self.signals) if names is None else list(names)
+        self._compute(chosen)
         return {"peak": {n: self.peak(n) for n in chosen},
                 "rms": {n: self.rms(n) for n in chosen}}
 
@@ -77,6 +88,7 @@ class SimResult:
         import pandas as pd
 
         chosen = list(self.signals) if names is None else list(names)
+        self._compute(chosen)
         data = {"time": self.time, **{n: self[n] for n in chosen}}
         return pd.DataFrame(data)
 

@@ -1,0 +1,183 @@
+"""The fast paths of the simulation engine against the general ones they replace.
+
+Each fast path (closed-form modal discretisation, the parallel linear kernel, the linear run
+that hands over to the general kernel where a nonlinear element engages, signals computed on
+demand) is checked against the slower, independent route on the same problem.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.linalg
+import scipy.signal
+from numpy.testing import assert_allclose
+
+import ridelab
+from ridelab.roads import parse_road, wheel_inputs
+from ridelab.simulation import engine, signals, simulate_inputs, time_grid, vehicle_wheels
+from ridelab.simulation.discrete import _phi_functions, discretize, discretize_modal
+from ridelab.simulation.kernel import run
+from ridelab.simulation.linear_kernel import groups_of
+
+ROUND_OFF = 1e-11  # relative: different summation orders of the same exact recursion
+
+
+def _modal_inputs(model):
+    split = engine._Split.of(model)
+    w, V = np.linalg.eig(model.A)
+    _, T = scipy.linalg.cdf2rdf(w, V)
+    return split, w, V, T
+
+
+@pytest.mark.parametrize("name", ["sedan", "mathworks-quarter", "youb-quarter-seat"])
+def test_modal_discretisation_equals_the_matrix_exponential(name):
+    model = ridelab.preset(name).simulation_model()
+    split, w, V, T = _modal_inputs(model)
+    Be, Bh = model.B[:, split.iexo], model.B[:, split.iheld]
+    for dt in (1e-4, 1e-3, 1.9e-3):  # up to the step-size warning's limit on the sedan
+        ref = discretize(model.A, Be, Bh, dt)
+        got = discretize_modal(w.astype(complex), V.astype(complex), T, Be, Bh, dt)
+        Ti = np.linalg.inv(T)
+        for a, b in ((got.phi, Ti @ ref.phi @ T), (got.g1, Ti @ ref.g1), (got.g2, Ti @ ref.g2),
+                     (got.gh, Ti @ ref.gh)):
+            # cond(T) ~ 400 on the sedan: the transform costs ~ cond * eps of accuracy
+            assert_allclose(a, b, rtol=0, atol=1e-11 * max(np.max(np.abs(b)), 1e-30))
+
+
+def test_zero_order_hold_part_equals_scipy_cont2discrete():
+    model = ridelab.preset("sedan").simulation_model()
+    split, w, V, T = _modal_inputs(model)
+    Be, Bh = model.B[:, split.iexo], model.B[:, split.iheld]
+    got = discretize_modal(w.astype(complex), V.astype(complex), T, Be, Bh, 1e-3)
+    ad, bd, *_ = scipy.signal.cont2discrete((model.A, Bh, np.eye(len(w)), 0), 1e-3, "zoh")
+    assert_allclose(T @ got.phi @ np.linalg.inv(T), ad, atol=1e-12)
+    assert_allclose(T @ got.gh, bd, atol=1e-12 * np.max(np.abs(bd)))
+
+
+def test_phi_functions_agree_across_the_series_boundary():
+    # phi1(z) = (e^z - 1)/z, phi2(z) = (e^z - 1 - z)/z^2: series inside |z| < 0.5, closed
+    # form outside; both sides of the boundary against mpmath-free extended precision
+    z = np.array([0.0, 1e-12, -1e-6 + 1e-6j, 0.4999, 0.5001, -3.0 + 40.0j, -80.0])
+    p1, p2 = _phi_functions(z.astype(complex))
+    zl = z.astype(np.clongdouble)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        e1 = np.where(z == 0, 1.0, (np.exp(zl) - 1) / zl)
+        e2 = np.where(z == 0, 0.5, (np.exp(zl) - 1 - zl) / zl**2)
+    big = np.abs(z) > 1e-3  # long double still cancels below this: the series is the reference
+    assert_allclose(p1[big], e1[big].astype(complex), rtol=1e-13)
+    assert_allclose(p2[big], e2[big].astype(complex), rtol=1e-12)
+    assert_allclose(p1[~big], 1 + z[~big] / 2, rtol=1e-12)
+    assert_allclose(p2[~big], 0.5 + z[~big] / 6, rtol=1e-12)
+
+
+@pytest.mark.parametrize("threads", [1, 2, 3, 7])
+def test_state_groups_never_split_a_complex_pair(threads):
+    p = _prepared("sedan", linear=True)
+    cuts = groups_of(p.partner, threads)
+    assert cuts[0] == 0
+    assert cuts[-1] == p.partner.size
+    assert np.all(np.diff(cuts) >= 0)
+    for c in cuts[1:-1]:
+        assert p.partner[c - 1] != c  # the state before a cut is not paired with the one after
+
+
+def _prepared(name, *, linear, road="iso8608:C,seed=4", duration=3.0, **changes):
+    car = ridelab.preset(name)
+    if changes:
+        car = car.modified(changes)
+    model = car.linear_model() if linear else car.simulation_model()
+    time = time_grid(duration, 1e-3)
+    inputs = wheel_inputs(parse_road(road), vehicle_wheels(car), time, speed=20.0).signals()
+    return engine.prepare(model, time, inputs, params=car.params)
+
+
+def _general(p):
+    Z = np.empty((p.time.size, p.width))
+    assert run(**p.kernel_args(), z_out=Z) == -1
+    return Z
+
+
+def test_parallel_linear_kernel_equals_the_general_kernel():
+    p = _prepared("sedan", linear=True)
+    assert p.partner.size  # the modal path
+    Z = np.empty_like(_general(p))
+    assert engine._run(p, Z) == -1
+    ref = _general(p)
+    assert_allclose(Z, ref, rtol=0, atol=ROUND_OFF * np.max(np.abs(ref)))
+
+
+def test_linear_run_hands_over_where_a_tyre_lifts_and_equals_the_general_kernel():
+    p = _prepared("mathworks-quarter", linear=False, road="bump:height=0.15,length=0.6,start=1",
+                  duration=2.5)
+    rows, lo, hi = engine._engagement(p)
+    assert rows.shape[0] == 2
+    assert lo[0] < 0
+    assert hi[0] == np.inf
+    ref = _general(p)
+    h = ref[:, p.phi.shape[0] + p.split.iexo.size:]
+    assert np.count_nonzero(h) > 50  # the tyre leaves the road: the general kernel is needed
+    Z = np.empty_like(ref)
+    assert engine._run(p, Z) == -1
+    assert_allclose(Z, ref, rtol=0, atol=ROUND_OFF * np.max(np.abs(ref)))
+
+
+def test_linear_run_that_never_engages_an_element_is_the_nonlinear_answer():
+    p = _prepared("sedan", linear=False)
+    ref = _general(p)
+    assert not np.any(ref[:, p.phi.shape[0] + p.split.iexo.size:])  # nothing engaged
+    Z = np.empty_like(ref)
+    assert engine._run(p, Z) == -1
+    assert_allclose(Z, ref, rtol=0, atol=ROUND_OFF * np.max(np.abs(ref)))
+
+
+def test_signals_on_demand_equal_the_whole_product(monkeypatch):
+    car = ridelab.preset("sedan")
+    model = car.linear_model()
+    time = time_grid(2.0, 1e-3)
+    inputs = wheel_inputs(parse_road("iso8608:C,seed=5"), vehicle_wheels(car), time,
+                          speed=20.0).signals()
+    lazy = simulate_inputs(model, time, inputs)
+    p = engine.prepare(model, time, inputs)
+    Z = np.empty((time.size, p.width))
+    engine._run(p, Z)
+    Y = p.W @ Z.T
+    one = lazy["seat.fl.a"]  # one signal on its own
+    i = model.output_index("seat.fl.a")
+    assert_allclose(one, Y[i], rtol=0, atol=ROUND_OFF * np.max(np.abs(Y[i])))
+    monkeypatch.setattr(signals, "_CHUNK_BYTES", 3 * 8 * time.size)  # three rows per product
+    lazy.signals.compute()
+    for j, name in enumerate(model.outputs):
+        assert_allclose(lazy[name], Y[j], rtol=0, atol=ROUND_OFF * max(np.max(np.abs(Y[j])), 1))
+    assert_allclose(lazy["road.fl.z"], inputs["road.fl.z"], rtol=0, atol=0)  # stored exactly
+    force, velocity = lazy["act.fl.force"], lazy["act.fl.velocity"]
+    assert_allclose(lazy["act.fl.power"], force * velocity)
+    static = model.static["tire.fl.static_load"]
+    assert_allclose(lazy["tire.fl.total_load"], static + lazy["tire.fl.load"])
+    with pytest.raises(ridelab.InputError, match=r"seat\.fl\.q"):
+        lazy.metrics(["seat.fl.q"])
+    with pytest.raises(ridelab.InputError, match=r"seat\.fl\.q"):
+        lazy["seat.fl.q"]
+
+
+def test_signals_keep_their_order_and_accept_added_ones():
+    res = ridelab.simulate(ridelab.preset("mathworks-quarter"), road="bump", duration=0.5)
+    names = list(res.names)
+    model = ridelab.preset("mathworks-quarter").simulation_model()
+    assert names[: len(model.outputs)] == list(model.outputs)
+    res.signals["extra"] = np.zeros(res.time.size)
+    assert res.names[-1] == "extra"
+    assert res.peak("extra") == 0.0
+    frame = res.to_pandas()
+    assert list(frame.columns) == ["time", *res.names]
+
+
+def test_divergence_is_found_by_the_parallel_kernel():
+    p = _prepared("mathworks-quarter", linear=True, road="bump", duration=1.0)
+    unstable = engine.dataclasses.replace(p, phi=p.phi * 1e30)  # explodes within a few steps
+    Z = np.empty((p.time.size, p.width))
+    with np.errstate(over="ignore", invalid="ignore"):
+        bad = engine._run(unstable, Z)
+    finite = np.all(np.isfinite(Z[:, : p.phi.shape[0]]), axis=1)
+    assert bad > 0
+    assert bad == np.flatnonzero(~finite)[0]
