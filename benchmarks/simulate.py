@@ -3,8 +3,9 @@
 The `sedan` preset with four passengers (46 states), 20 s at 1 kHz on an ISO 8608 class C road
 at 20 m/s. Every method gets the same discrete inputs. Timed: ridelab's `simulate_inputs`
 (discretisation and kernel, to a result whose every signal is computed when first asked for;
-the same on one thread and with the discretisation not cached; then with all 103 outputs
-materialised; and with 5 outputs selected), `scipy.signal.lsim`, `control.forced_response`,
+the same on one thread and with the discretisation not cached; then with the peak and RMS of
+every signal (streamed from the states); with all 103 outputs materialised as arrays; and with
+5 outputs selected), `scipy.signal.lsim`, `control.forced_response`,
 `scipy.integrate.solve_ivp` (RK45, rtol 1e-6). Then the nonlinear run (tyre lift-off and bump
 stops active) against a `solve_ivp` reference (rtol 1e-9) of the same nonlinear model, on the
 preset's road and on a rough road that engages the nonlinear elements; then a batch of 1,000
@@ -123,6 +124,7 @@ def speed_figures(repeat: int) -> dict:
     t_lin, res = _timed(lambda: simulate_inputs(lin, t, signals), repeat)
     few = ["body.a", "seat.fl.a", "head.fl.a", "susp.fl.travel", "tire.fl.load"]
     t_all, _ = _timed(lambda: simulate_inputs(lin, t, signals).signals.compute(), repeat)
+    t_stats, _ = _timed(lambda: simulate_inputs(lin, t, signals).metrics(), repeat)
     threads = numba.get_num_threads()
     numba.set_num_threads(1)
     t_one, _ = _timed(lambda: simulate_inputs(lin, t, signals), repeat)
@@ -174,6 +176,8 @@ def speed_figures(repeat: int) -> dict:
         "solve_ivp_rk45_s": t_rk, "ridelab_nonlinear_s": t_nl,
         "ridelab_linear_one_thread_s": t_one, "ratio_vs_lsim_one_thread": t_lsim / t_one,
         "ridelab_linear_uncached_s": t_cold, "ratio_vs_lsim_uncached": t_lsim / t_cold,
+        "ridelab_linear_peak_rms_of_all_s": t_stats,
+        "ratio_vs_lsim_peak_rms_of_all": t_lsim / t_stats,
         "ridelab_linear_all_outputs_s": t_all, "ratio_vs_lsim_all_outputs": t_lsim / t_all,
         "ridelab_prepare_s": t_prep,
         "ridelab_linear_5_outputs_s": t_few, "ratio_vs_lsim_5_outputs": t_lsim / t_few,

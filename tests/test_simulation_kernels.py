@@ -181,3 +181,20 @@ def test_divergence_is_found_by_the_parallel_kernel():
     finite = np.all(np.isfinite(Z[:, : p.phi.shape[0]]), axis=1)
     assert bad > 0
     assert bad == np.flatnonzero(~finite)[0]
+
+
+def test_streamed_peaks_and_rms_equal_those_of_the_stored_signals():
+    car = ridelab.preset("sedan")
+    res = ridelab.simulate(car, road="iso8608:C,seed=6", duration=3.0)
+    streamed = res.metrics()  # nothing computed yet: the outputs are streamed
+    assert "seat.fl.a" not in res.signals._values  # streamed, never stored
+    res.signals.compute()
+    for name in res.names:
+        x = res[name]
+        assert streamed["peak"][name] == pytest.approx(np.max(np.abs(x)), rel=ROUND_OFF,
+                                                       abs=1e-300)
+        assert streamed["rms"][name] == pytest.approx(np.sqrt(np.mean(x * x)), rel=1e-10,
+                                                      abs=1e-300)
+    again = res.metrics()  # now from the arrays
+    for stat in ("peak", "rms"):
+        assert again[stat] == pytest.approx(streamed[stat], rel=1e-10, abs=1e-300)

@@ -77,11 +77,11 @@ class SimResult:
         self.signals.compute(names)  # type: ignore[attr-defined]
 
     def metrics(self, names: Iterable[str] | None = None) -> dict[str, dict[str, float]]:
-        """``{"peak": {name: value}, "rms": {name: value}}`` for the given (default all)."""
+        """``{"peak": {name: value}, "rms": {name: value}}`` for the given (default all);
+        outputs not yet computed are streamed from the stored states, not stored."""
         chosen = list(self.signals) if names is None else list(names)
-        self._compute(chosen)
-        return {"peak": {n: self.peak(n) for n in chosen},
-                "rms": {n: self.rms(n) for n in chosen}}
+        peak, rms = self.signals.statistics(chosen)  # type: ignore[attr-defined]
+        return {"peak": peak, "rms": rms}
 
     def to_pandas(self, names: Sequence[str] | None = None):
         """A `pandas.DataFrame` with a first column ``time`` [s], one column per signal."""

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator, MutableMapping, Sequence
 
+import numba as nb
 import numpy as np
 
 from ..linear import unknown_name
@@ -19,6 +20,47 @@ from ..linear import unknown_name
 __all__ = ["Signals"]
 
 _CHUNK_BYTES = 4 * 2**20 - 4096  # below numpy's 4 MiB threshold for huge-page advice
+_STAT_BLOCK = 256  # steps per product when streaming peaks and RMS (in cache)
+
+
+@nb.njit(cache=True, fastmath={"reassoc", "contract"})
+def _block_statistics(Yt, n, peak, sumsq):  # pragma: no cover - compiled
+    """Fold the first n rows of ``Yt`` (steps x signals) into the running peak |y| and sum
+    of y^2 of each signal (a NaN peak stays NaN: the run failed)."""
+    for k in range(n):
+        y = Yt[k]
+        for i in range(y.size):
+            a = abs(y[i])
+            peak[i] = a if (a > peak[i] or a != a) else peak[i]
+            sumsq[i] += y[i] * y[i]
+
+
+@nb.njit(parallel=True, cache=True)
+def _peak_and_sum_of_squares(Wt, Z, groups, peak, sumsq):  # pragma: no cover - compiled
+    """Peak |y| and sum of y^2 of each signal ``y[k] = Z[k] @ Wt[:, i]`` over all steps, a
+    block of steps at a time (one small product each, never the whole signals), on
+    ``groups`` threads."""
+    nt, m = Z.shape[0], Wt.shape[1]
+    blocks = (nt + _STAT_BLOCK - 1) // _STAT_BLOCK
+    part_peak = np.zeros((groups, m))
+    part_sum = np.zeros((groups, m))
+    for g in nb.prange(groups):
+        Yt = np.empty((_STAT_BLOCK, m))
+        for b in range(g * blocks // groups, (g + 1) * blocks // groups):
+            k0 = b * _STAT_BLOCK
+            n = min(_STAT_BLOCK, nt - k0)
+            if n == _STAT_BLOCK:
+                np.dot(Z[k0: k0 + n], Wt, Yt)
+                _block_statistics(Yt, n, part_peak[g], part_sum[g])
+            else:
+                _block_statistics(np.dot(Z[k0: k0 + n], Wt), n, part_peak[g], part_sum[g])
+    for g in range(groups):
+        for i in range(m):
+            a = part_peak[g, i]
+            peak[i] = a if (a > peak[i] or a != a) else peak[i]
+            sumsq[i] += part_sum[g, i]
+
+
 Derivation = tuple[tuple[str, ...], Callable[..., np.ndarray]]
 
 
@@ -101,6 +143,31 @@ class Signals(MutableMapping[str, np.ndarray]):
         for name in names:
             visit(name)
         return out
+
+    def statistics(self, names: Sequence[str]) -> tuple[dict[str, float], dict[str, float]]:
+        """Peak |value| and RMS of each signal ``names`` [signal units]. Outputs not yet
+        computed are streamed from the history (their series never stored); the others come
+        from their arrays."""
+        for name in names:
+            if name not in self:
+                raise unknown_name("signal", name, self._order)
+        streamed = [n for n in names if n not in self._values and n in self._rows]
+        self.compute([n for n in names if n not in streamed])
+        peak, rms = {}, {}
+        if streamed:
+            Z = self._history
+            Wt = np.ascontiguousarray(np.array([self._rows[n] for n in streamed]).T)
+            p, ss = np.zeros(len(streamed)), np.zeros(len(streamed))
+            groups = max(1, min(nb.get_num_threads(), Z.shape[0] // (4 * _STAT_BLOCK)))
+            with np.errstate(invalid="ignore", over="ignore"):
+                _peak_and_sum_of_squares(Wt, Z, groups, p, ss)
+            for i, n in enumerate(streamed):
+                peak[n], rms[n] = float(p[i]), float(np.sqrt(ss[i] / Z.shape[0]))
+        for n in names:
+            if n not in peak:
+                x = self._values[n]
+                peak[n], rms[n] = float(np.max(np.abs(x))), float(np.sqrt(np.mean(x * x)))
+        return {n: peak[n] for n in names}, {n: rms[n] for n in names}
 
     def compute(self, names: Sequence[str] | None = None) -> None:
         """Compute the signals ``names`` (default all) not yet computed, the outputs among
