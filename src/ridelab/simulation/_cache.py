@@ -1,9 +1,9 @@
 """Keep numba's on-disk cache of the kernels honest.
 
 numba invalidates a cached function when its own source file changes, not when a function it
-calls in another module does (the kernel calls the control laws; the batch kernel calls the
-kernel). A digest of the three sources is kept beside the cache; when it changes, the cached
-kernels are removed so that they compile afresh.
+calls in another module does (the kernel calls the control laws; the batch and linear kernels
+call the kernel's functions). A digest of the sources is kept beside the cache; when it
+changes, the cached kernels are removed so that they compile afresh.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from pathlib import Path
 
 __all__ = ["refresh_kernel_cache"]
 
-_SOURCES = ("kernel.py", "laws.py", "batch.py")
+_SOURCES = ("kernel.py", "laws.py", "batch.py", "linear_kernel.py")
 
 
 def refresh_kernel_cache() -> None:
@@ -30,8 +30,8 @@ def refresh_kernel_cache() -> None:
     try:
         cache.mkdir(exist_ok=True)
         for f in cache.iterdir():
-            if f.suffix in (".nbi", ".nbc") and f.name.split(".")[0] in ("kernel", "laws",
-                                                                          "batch"):
+            if f.suffix in (".nbi", ".nbc") and f.name.split(".")[0] in (
+                    Path(n).stem for n in _SOURCES):
                 f.unlink()
         stamp.write_text(digest, encoding="ascii")
     except OSError:  # a read-only install: numba then compiles in memory

@@ -21,25 +21,43 @@ import numpy as np
 
 from .laws import step as _law_step
 
-__all__ = ["ACT_FORCE", "ACT_SEMI", "ACT_VELOCITY", "run"]
+__all__ = ["ACT_FORCE", "ACT_SEMI", "ACT_VELOCITY", "BLOCK", "forcing_block", "run"]
 
 ACT_FORCE, ACT_VELOCITY, ACT_SEMI = 0, 1, 2
-_BLOCK = 256  # steps of exogenous forcing computed together (in cache: 256 x nx doubles)
+BLOCK = 256  # steps of exogenous forcing computed together (in cache: 256 x nx doubles)
 _CHECK_EVERY = 32  # steps between checks that the state is finite
 _REASSOC = {"reassoc", "contract"}  # vectorised sums; NaN and Inf keep their meaning
 
 
 @nb.njit(cache=True)
-def _diverged(z_out, x, E, h, nx, ne, nh, k, back):  # pragma: no cover - compiled
-    """Store step k's state ``x`` (not finite), fill later steps with NaN, and return the first
-    of the steps ``k - back + 1 .. k`` whose state is not finite."""
-    row = z_out[k]
+def forcing_block(E, k, g, pairs, forcing):  # pragma: no cover - compiled
+    """First-order-hold forcing of the steps from k on, as many as ``forcing`` has rows (fewer
+    at the end): ``forcing[r] = [E[k + r], E[k + r + 1]] @ g``, one small product."""
+    ne = E.shape[1]
+    for r in range(min(pairs.shape[0], E.shape[0] - 1 - k)):
+        for j in range(ne):
+            pairs[r, j] = E[k + r, j]
+            pairs[r, ne + j] = E[k + r + 1, j]
+    np.dot(pairs, g, forcing)
+
+
+@nb.njit(cache=True)
+def _store(row, x, e, h):  # pragma: no cover - compiled
+    """One step of the history: ``row = [x, e, h]``."""
+    nx, ne = x.size, e.size
     for i in range(nx):
         row[i] = x[i]
     for j in range(ne):
-        row[nx + j] = E[k, j]
-    for j in range(nh):
+        row[nx + j] = e[j]
+    for j in range(h.size):
         row[nx + ne + j] = h[j]
+
+
+@nb.njit(cache=True)
+def _diverged(z_out, x, E, h, nx, k, back):  # pragma: no cover - compiled
+    """Store step k's state ``x`` (not finite), fill later steps with NaN, and return the first
+    of the steps ``k - back + 1 .. k`` whose state is not finite."""
+    _store(z_out[k], x, E[k], h)
     z_out[k + 1:] = np.nan
     for kk in range(max(0, k - back + 1), k + 1):
         for i in range(nx):
@@ -126,10 +144,10 @@ def run(phi, partner, gh, ga, gb, E, x0,
     elements = np.concatenate((tyre_h, bs_h))
     n_elements = elements.size
     h_next = np.zeros(nh)
-    # the forcing ga e[k] + gb e[k+1] of _BLOCK steps at a time, one matrix product each
+    # the forcing ga e[k] + gb e[k+1] of BLOCK steps at a time, one matrix product each
     g = np.vstack((ga, gb))
-    pairs = np.zeros((_BLOCK, 2 * ne))
-    forcing = np.zeros((_BLOCK, nx))
+    pairs = np.zeros((BLOCK, 2 * ne))
+    forcing = np.zeros((BLOCK, nx))
     reuse = False
     commanded = cmd_act.size > 0
     ring = 1 + (act_delay.max() if act_delay.size else 0)
@@ -159,23 +177,12 @@ def run(phi, partner, gh, ga, gb, E, x0,
             _element_forces(h, x, E[k], tyre_rows, tyre_de, tyre_static, tyre_on, tyre_h,
                             bs_rows, bs_de, bs_limit, bs_k, bs_h)
         reuse = False
-        row = z_out[k]
-        for i in range(nx):
-            row[i] = x[i]
-        for j in range(ne):
-            row[nx + j] = E[k, j]
-        for j in range(nh):
-            row[nx + ne + j] = h[j]
+        _store(z_out[k], x, E[k], h)
         if k + 1 < nt:
             # x_next = phi x + ga e[k] + gb e[k+1] + gh h
-            b = k % _BLOCK
+            b = k % BLOCK
             if b == 0 and ne > 0:
-                m = min(_BLOCK, nt - 1 - k)
-                for r in range(m):
-                    for j in range(ne):
-                        pairs[r, j] = E[k + r, j]
-                        pairs[r, ne + j] = E[k + r + 1, j]
-                np.dot(pairs, g, forcing)
+                forcing_block(E, k, g, pairs, forcing)
             f = forcing[b]
             if modal:  # phi couples each state with one partner at most
                 for i in range(nx):
@@ -211,5 +218,5 @@ def run(phi, partner, gh, ga, gb, E, x0,
                 for i in range(nx):
                     total += x[i]
                 if not np.isfinite(total):  # non-finite stays non-finite: find the first
-                    return _diverged(z_out, x, E, h, nx, ne, nh, k + 1, _CHECK_EVERY)
+                    return _diverged(z_out, x, E, h, nx, k + 1, _CHECK_EVERY)
     return -1

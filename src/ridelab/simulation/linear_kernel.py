@@ -11,9 +11,10 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from .kernel import BLOCK, forcing_block
+
 __all__ = ["groups_of", "run_linear"]
 
-_BLOCK = 256  # steps of forcing computed together (in cache: 256 x nx doubles)
 
 
 @nb.njit(cache=True)
@@ -22,8 +23,8 @@ def _sweep(diag, off, partner, lo, hi, g, E, x0, z_out):  # pragma: no cover - c
     nt, ne = E.shape
     n = hi - lo
     gs = np.ascontiguousarray(g[:, lo:hi])
-    pairs = np.zeros((_BLOCK, 2 * ne))
-    forcing = np.zeros((_BLOCK, n))
+    pairs = np.zeros((BLOCK, 2 * ne))
+    forcing = np.zeros((BLOCK, n))
     x = x0[lo:hi].copy()
     xn = np.zeros(n)
     d = diag[lo:hi].copy()
@@ -37,14 +38,9 @@ def _sweep(diag, off, partner, lo, hi, g, E, x0, z_out):  # pragma: no cover - c
             row[lo + i] = x[i]
         if k + 1 == nt:
             break
-        b = k % _BLOCK
+        b = k % BLOCK
         if b == 0 and ne > 0:
-            m = min(_BLOCK, nt - 1 - k)
-            for r in range(m):
-                for j in range(ne):
-                    pairs[r, j] = E[k + r, j]
-                    pairs[r, ne + j] = E[k + r + 1, j]
-            np.dot(pairs, gs, forcing)
+            forcing_block(E, k, gs, pairs, forcing)
         f = forcing[b]
         for i in range(n):
             xn[i] = f[i] + d[i] * x[i]
