@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ridelab.metrics.comfort import weighting_magnitude
+from ridelab.metrics.weighting import weighting_magnitude
 
 
 def _sine_csv(path, *, f=4.0, amplitude=1.0, fs=500.0, seconds=20.0, extra=False):

@@ -270,3 +270,17 @@ def test_static_deflections_equal_weight_over_stiffness():
     model = quarter().linear_model()
     assert_allclose(model.static["susp.static_travel"], -MB * G / KS, rtol=1e-12)
     assert_allclose(model.static["tire.static_defl"], -(MB + MW) * G / KT, rtol=1e-12)
+
+
+def test_rate_coupling_enters_one_entry_of_the_damping_matrix():
+    from ridelab.network import Network
+
+    net = Network()
+    net.coordinate("y", 2.0)
+    net.coordinate("psi", 3.0, kind="rotation")
+    net.rate_coupling("y", "psi", 5.0)  # force -5 psi' on y, nothing on psi
+    asm = net.assemble()
+    assert_allclose(asm.C, [[0.0, 5.0], [0.0, 0.0]], atol=0)
+    assert_allclose(asm.A[2:, 2:], [[0.0, -2.5], [0.0, 0.0]], atol=1e-15)
+    with pytest.raises(ridelab.InputError, match="unknown coordinate"):
+        net.rate_coupling("y", "theta", 1.0)

@@ -11,14 +11,9 @@ from numpy.testing import assert_allclose
 from scipy.linalg import schur, solve_continuous_lyapunov
 
 import ridelab
-from ridelab.analysis.random import (
-    _block_covariance,
-    _Subsystem,
-    _track_filter,
-    covariance_rms,
-    fitted_track_coherence,
-    spectral_rms,
-)
+from ridelab.analysis._shaping import _track_filter
+from ridelab.analysis.covariance import _block_covariance, _Subsystem
+from ridelab.analysis.random import covariance_rms, fitted_track_coherence, spectral_rms
 from ridelab.roads import N0, class_level, iso8608_variance, track_coherence
 
 SPEED = 20.0  # m/s

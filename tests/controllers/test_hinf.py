@@ -18,7 +18,7 @@ from ridelab.controllers import (
     mathworks_plant,
     synthesize,
 )
-from ridelab.controllers.hinf import Attempt, HinfSolution, _attempt, lft
+from ridelab.controllers.hinf_synthesis import Attempt, HinfSolution, _attempt, lft
 from ridelab.errors import ComputationError, InputError
 
 from .helpers import QCAR_A, QCAR_B, QCAR_C, QCAR_D, response, transfer
@@ -222,7 +222,7 @@ def test_unstable_controller_is_refused(quarter):
 
 
 def test_synthesis_failure_lists_every_method(quarter, monkeypatch):
-    import ridelab.controllers.hinf as hinf
+    import ridelab.controllers.hinf_synthesis as hinf
 
     def broken(plant, *, rtol):
         raise ComputationError("no luck")

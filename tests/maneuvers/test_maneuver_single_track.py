@@ -41,8 +41,13 @@ def test_matrices_are_the_textbook_equations(sedan):
     # hand values: A = [[-8.06452, -18.40166], [0.99097, -9.29432]]
     np.testing.assert_allclose(A, [[-8.06452, -18.40166], [0.99097, -9.29432]], atol=1e-5)
     np.testing.assert_allclose(B, [[CF / M], [A_CG * CF / IZ]], rtol=1e-12)
-    assert C.shape == (6, 2)
-    assert D.shape == (6, 1)
+    # outputs: yaw_rate, lat.a = (F_yf + F_yr)/m, lat.v, sideslip v_y/v, F_yf, F_yr
+    front, rear = [-CF / v, -CF * A_CG / v], [-CR / v, CR * B_CG / v]
+    expected_C = [[0.0, 1.0], [(front[0] + rear[0]) / M, (front[1] + rear[1]) / M],
+                  [1.0, 0.0], [1.0 / v, 0.0], front, rear]
+    np.testing.assert_allclose(C, expected_C, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(D, [[0.0], [CF / M], [0.0], [0.0], [CF], [0.0]], rtol=1e-12,
+                               atol=1e-12)
 
 
 @pytest.mark.parametrize("speed", [5.0, 20.0, 40.0])

@@ -1,6 +1,6 @@
 """Shaping filters of the covariance method: single-input state-space blocks, the ISO 8608 track
 filter with third-order band edges, the fitted track-coherence filters and Padé delays (see
-`ridelab.analysis.random` for the theory)."""
+`ridelab.analysis.covariance` for the theory)."""
 
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ Q(s̃) = √½ s̃ Π(s̃ + z_k) / Π(s̃ + p_k) in s̃ = s b / v."""
 _EDGE_DENOMINATOR: tuple[float, ...] = (1.0, 1.75841856, 1.8753232, 1.0)
 """d(s̃) = s̃³ + d₂ s̃² + d₁ s̃ + 1 of the band-edge low-pass 1 / d: |d(ju)|² = 1 − 0.65861 u⁴ + u⁶
 (flat to fourth order), the coefficient chosen so that M₀ M₋₂ = 1 with M₀ = ∫|L|² du and
-M₋₂ = ∫ (1 − |L|²) / u² du (module docstring)."""
+M₋₂ = ∫ (1 − |L|²) / u² du (`ridelab.analysis.covariance`)."""
 _EDGE_SCALE = 0.83182674  # = 1 / M₀ = M₋₂: low-pass corner / n_max = n_min / high-pass corner
 _PADE_SECTION_MAX = 24  # largest single approximant; longer delays are cascades
 
@@ -122,7 +122,7 @@ def _companion(den: tuple[float, ...], rate: float, gain: float) -> _LTI:
 
 
 def _track_filter(level: float, band: tuple[float, float], speed: float) -> _LTI:
-    """Unit white noise -> (z, ż) of one track [m, m/s] (module docstring).
+    """Unit white noise -> (z, ż) of one track [m, m/s] (`ridelab.analysis.covariance`).
 
     The integrator with its high-pass, g s̃² / (ω_l e(s̃)) with s̃ = s / ω_l and e the reversed
     edge polynomial, then the low-pass 1 / d(s / ω_h); six states, z and ż among them.

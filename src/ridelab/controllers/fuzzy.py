@@ -55,7 +55,7 @@ from ..simulation.hook import KernelController
 from ..simulation.laws import FZ_HEAD, LAW_FUZZY
 from ..vehicle import Vehicle
 from .base import DEFAULT_SAMPLE_TIME
-from .pid import (
+from .nonlinear import (
     FamilyKey,
     NonlinearFamily,
     check_choice,

@@ -13,366 +13,46 @@ is back-calculation (tracking time ``T_t``, default ``sqrt(T_i T_d)`` after Åst
 *Advanced PID Control*, 2006), clamping (conditional integration: the integral stops while the
 output is saturated and the error would drive it further), or none.
 
-This module also holds the plumbing the nonlinear families share (`NonlinearFamily`,
-`resolve_plant`, signal rows, `pack_law`): a family is a design function
-``design(model, *, ...) -> KernelController`` plus a `NonlinearFamily` entry that the
-controller-spec parser registers.
+`design_pid` builds the controller; `FAMILY` is its entry for the controller-spec parser
+(``pid:key=value,...``). The parts it shares with the other nonlinear families (plant
+resolution, signal rows, parameter packing, spec entries) are in
+`ridelab.controllers.nonlinear`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 
 from ..errors import InputError
 from ..linear import LinearModel
-from ..params.schema import SuspensionParams
 from ..simulation.hook import KernelController
-from ..simulation.laws import AW_BACK, AW_CLAMP, AW_NONE, HEADER, LAW_PID, PID_STATES
+from ..simulation.laws import AW_BACK, AW_CLAMP, AW_NONE, LAW_PID, PID_STATES
 from ..vehicle import Vehicle
 from .base import DEFAULT_SAMPLE_TIME
+from .nonlinear import (
+    FamilyKey,
+    NonlinearFamily,
+    Signal,
+    body_velocity,
+    check_choice,
+    check_nonnegative,
+    check_positive,
+    corner_output,
+    force_limit,
+    make_from_spec,
+    pack_law,
+    resolve_plant,
+)
 
-__all__ = [
-    "FAMILY",
-    "FamilyKey",
-    "NonlinearFamily",
-    "Plant",
-    "Signal",
-    "body_velocity",
-    "check_choice",
-    "check_nonnegative",
-    "check_positive",
-    "corner_output",
-    "derivative_signal",
-    "design_pid",
-    "force_limit",
-    "make_from_spec",
-    "pack_law",
-    "resolve_plant",
-    "wheel_velocity",
-]
+__all__ = ["FAMILY", "design_pid"]
 
-#: a derived signal: measurement name -> weight; the law sees ``sum(weight * measurement)``
-Signal = Mapping[str, float]
-
-ActuatorNeed = Literal["semi-active", "force", "active"]
 AntiWindup = Literal["back-calculation", "clamping", "none"]
 _ANTI_WINDUP = {"none": AW_NONE, "back-calculation": AW_BACK, "clamping": AW_CLAMP}
 
 
-# -- the plant a nonlinear controller drives -------------------------------------------------
-@dataclass(frozen=True)
-class Plant:
-    """The model a nonlinear controller is designed for, and the corners it drives.
-
-    Attributes
-    ----------
-    model : LinearModel
-        the vehicle's linear model (measurement rows, quarter-car data).
-    corners : tuple of str
-        location tags of the driven actuators (``""`` for a quarter car, ``fl`` ...).
-    commands : tuple of str
-        the driven actuator inputs, one per corner (``act.force``, ``act.fl.force`` ...).
-    suspensions : tuple of SuspensionParams or None
-        each corner's suspension from the vehicle file (damping bounds, actuator delay and
-        bandwidth, force limit); None when only a `LinearModel` was given.
-    """
-
-    model: LinearModel
-    corners: tuple[str, ...]
-    commands: tuple[str, ...]
-    suspensions: tuple[SuspensionParams | None, ...]
-
-    @property
-    def known(self) -> bool:
-        """True when the vehicle file's parameters are known."""
-        return all(s is not None for s in self.suspensions)
-
-
-def _tag(command: str) -> str:
-    parts = command.split(".")
-    return parts[1] if len(parts) == 3 else ""
-
-
-_NEEDS = {"semi-active": ("semi-active",), "force": ("force",), "active": ("force", "velocity")}
-_WHAT = {"semi-active": "semi-active damper", "force": "force actuator",
-         "active": "force or velocity actuator"}
-
-
-def resolve_plant(car: Vehicle | LinearModel, family: str, need: ActuatorNeed) -> Plant:
-    """The corners a family can drive on a vehicle (or a bare model).
-
-    Parameters
-    ----------
-    car : Vehicle or LinearModel
-        a `Vehicle` tells each actuator's kind (force, velocity, semi-active) and its file
-        parameters; a bare `LinearModel` only has input names, so a force input of a
-        semi-active damper cannot be told from an active force actuator.
-    family : str
-        family name, for messages.
-    need : {"semi-active", "force", "active"}
-        semi-active damper, force actuator, or force or velocity actuator.
-
-    Returns
-    -------
-    Plant
-        only the corners with the needed kind (e.g. the semi-active front of a car whose
-        rear is passive).
-
-    Raises
-    ------
-    InputError
-        no actuator of the needed kind.
-    """
-    where = f"controller {family}"
-    model = car.linear_model() if isinstance(car, Vehicle) else car
-    actuators = model.inputs_of_kind("actuator")
-    if not actuators:
-        raise InputError(f"{family} needs a {_WHAT[need]}, but {model.name or 'the model'} has "
-                         "no actuator (set suspension.actuator in the vehicle file)", where=where)
-    if not isinstance(car, Vehicle):
-        if need != "active":
-            actuators = tuple(a for a in actuators if a.endswith(".force"))
-        if not actuators:
-            raise InputError(f"{family} needs a {_WHAT[need]} (an act.*.force input); the "
-                             f"model has {', '.join(model.inputs_of_kind('actuator'))}",
-                             where=where)
-        return Plant(model, tuple(_tag(a) for a in actuators), actuators,
-                     (None,) * len(actuators))
-    by_name = {c.name: c.suspension for c in car.params.corners}
-    chosen = [a for a in actuators if by_name[_tag(a)].actuator in _NEEDS[need]]
-    if not chosen:
-        kinds = ", ".join(sorted({by_name[_tag(a)].actuator for a in actuators}))
-        raise InputError(f"{family} needs a {_WHAT[need]}, but {car.name} has actuator "
-                         f"{kinds} (suspension.actuator in the vehicle file)", where=where)
-    return Plant(model, tuple(_tag(a) for a in chosen), tuple(chosen),
-                 tuple(by_name[_tag(a)] for a in chosen))
-
-
-# -- signals ---------------------------------------------------------------------------------
-def corner_output(model: LinearModel, part: str, quantity: str, corner: str) -> str:
-    """The output name of a quantity at a corner: ``susp.fl.travel`` or ``body.a.fl``.
-
-    Raises
-    ------
-    InputError
-        the model has no such output.
-    """
-    names = [f"{part}.{quantity}"] if not corner else [f"{part}.{corner}.{quantity}",
-                                                       f"{part}.{quantity}.{corner}"]
-    for name in names:
-        if name in model.outputs:
-            return name
-    raise InputError(f"the model has no output {' or '.join(names)}")
-
-
-def derivative_signal(model: LinearModel, output: str) -> Signal:
-    """The time derivative of a displacement output as a combination of state measurements.
-
-    ``d/dt (C_i x) = C_i A x`` when the output has no input feedthrough and ``C_i B = 0``
-    (a position), e.g. the body velocity above a corner of a full car
-    ``z_b,fl' = z' + l_f theta' + d_l phi'``.
-
-    Raises
-    ------
-    InputError
-        the output is not a pure function of the position states.
-    """
-    i = model.output_index(output)
-    if np.any(model.D[i] != 0.0) or np.any(np.abs(model.C[i] @ model.B) > 1e-12):
-        raise InputError(f"{output!r} is not a displacement output: its rate is not a state "
-                         "combination")
-    row = model.C[i] @ model.A
-    return {f"state:{model.states[j]}": float(row[j])
-            for j in np.flatnonzero(np.abs(row) > 1e-12 * np.max(np.abs(row)))}
-
-
-def body_velocity(model: LinearModel, corner: str) -> Signal:
-    """Vertical body velocity above a corner [m/s]: ``body.v`` (quarter cars) or
-    ``body.v.<c>`` when the model has it, else the rate of ``body.z.<c>`` from the states."""
-    try:
-        return {corner_output(model, "body", "v", corner): 1.0}
-    except InputError:
-        return derivative_signal(model, corner_output(model, "body", "z", corner))
-
-
-def wheel_velocity(model: LinearModel, corner: str) -> Signal:
-    """Vertical wheel velocity of a corner [m/s], the rate of ``wheel[.<c>].z``."""
-    return derivative_signal(model, corner_output(model, "wheel", "z", corner))
-
-
-def pack_law(signals: Sequence[Sequence[Signal]],
-             blocks: Sequence[np.ndarray]) -> tuple[tuple[str, ...], np.ndarray]:
-    """Measurements and packed parameters of a nonlinear law (`ridelab.simulation.laws`).
-
-    Parameters
-    ----------
-    signals : sequence (one per corner) of sequences of Signal
-        each corner's derived signals, the same number for every corner.
-    blocks : sequence of ndarray
-        each corner's parameter block, the same length for every corner.
-
-    Returns
-    -------
-    measurements : tuple of str
-        the union of the measurement names, in first-use order.
-    params : ndarray
-        ``[n_corners, ny, n_signals, block_length, W (row-major), blocks...]``.
-    """
-    names: list[str] = []
-    for corner in signals:
-        for sig in corner:
-            names += [m for m in sig if m not in names]
-    rows = [[sig.get(m, 0.0) for m in names] for corner in signals for sig in corner]
-    ns = len(signals[0]) if signals else 0
-    blk = len(blocks[0]) if blocks else 0
-    head = np.array([len(signals), len(names), ns, blk], float)
-    assert head.size == HEADER
-    W = np.array(rows, float).reshape(len(rows), len(names))
-    flat = np.concatenate([np.ravel(b) for b in blocks]) if blocks else np.zeros(0)
-    return tuple(names), np.concatenate([head, W.ravel(), flat])
-
-
-# -- families for the controller-spec parser -------------------------------------------------
-@dataclass(frozen=True)
-class FamilyKey:
-    """One ``key=value`` option of a nonlinear family.
-
-    Attributes
-    ----------
-    default : object
-        the value when the key is absent; its type (float, int, str, bool, or None for "an
-        optional float") says how a text value is parsed.
-    help : str
-        what the key means, with its unit.
-    choices : tuple of str, optional
-        the accepted words of a text key.
-    optional : bool
-        the text ``none`` gives None (always so when the default is None).
-    """
-
-    default: Any
-    help: str
-    choices: tuple[str, ...] | None = None
-    optional: bool = False
-
-
-@dataclass(frozen=True)
-class NonlinearFamily:
-    """A nonlinear controller family as the spec parser registers it.
-
-    Attributes
-    ----------
-    name : str
-        the word before the colon: ``skyhook``.
-    from_spec : callable
-        ``from_spec(model, **params) -> KernelController``; ``params`` are text (from the
-        command line) or typed values; unknown keys and bad values raise `InputError`.
-    keys : mapping of str to FamilyKey
-        the accepted keys with their defaults.
-    summary : str
-        one line for listings.
-    """
-
-    name: str
-    from_spec: Callable[..., KernelController]
-    keys: Mapping[str, FamilyKey]
-    summary: str
-
-    @property
-    def defaults(self) -> dict[str, Any]:
-        """Key -> default value."""
-        return {k: v.default for k, v in self.keys.items()}
-
-
-_TRUE, _FALSE = ("true", "yes", "on", "1"), ("false", "no", "off", "0")
-
-
-def _coerce(key: str, value: Any, spec: FamilyKey, where: str) -> Any:
-    if not isinstance(value, str) or isinstance(spec.default, str):
-        if spec.choices is not None and value not in spec.choices:
-            raise InputError(f"{key}={value!r} is not one of {', '.join(spec.choices)}",
-                             where=where)
-        return value
-    text = value.strip()
-    try:
-        if isinstance(spec.default, bool):
-            if text.lower() not in _TRUE + _FALSE:
-                raise ValueError("not a boolean (true/false)")
-            return text.lower() in _TRUE
-        if isinstance(spec.default, int):
-            return int(text)
-        if (spec.default is None or spec.optional) and text.lower() == "none":
-            return None
-        number = float(text)
-    except ValueError as exc:
-        raise InputError(f"bad value {key}={value!r}: {exc}", where=where) from None
-    if not math.isfinite(number):
-        raise InputError(f"bad value {key}={value!r}: must be finite", where=where)
-    return number
-
-
-def make_from_spec(name: str, design: Callable[..., KernelController],
-                   keys: Mapping[str, FamilyKey],
-                   fixed: Mapping[str, Any] | None = None) -> Callable[..., KernelController]:
-    """A ``from_spec(model, **params)`` that checks keys, parses text and calls `design`.
-
-    ``fixed`` are keyword arguments always passed to `design` (``alpha=1`` for skyhook).
-    """
-    where = f"controller {name}"
-
-    def from_spec(model: Vehicle | LinearModel, **params: Any) -> KernelController:
-        unknown = [k for k in params if k not in keys]
-        if unknown:
-            raise InputError(f"unknown key {unknown[0]!r} for {name} (valid keys: "
-                             f"{', '.join(keys) or 'none'})", where=where)
-        typed = {k: _coerce(k, v, keys[k], where) for k, v in params.items()}
-        return design(model, **{**{k: s.default for k, s in keys.items()}, **typed,
-                                **(fixed or {})})
-
-    from_spec.__doc__ = f"The {name} controller of a spec's key=value pairs (see FAMILY)."
-    return from_spec
-
-
-def check_positive(where: str, **values: float | None) -> None:
-    """`InputError` unless every given value is a finite number > 0 (None is skipped)."""
-    for key, value in values.items():
-        if value is not None and not (isinstance(value, int | float) and value > 0.0
-                                      and math.isfinite(value)):
-            raise InputError(f"{key}={value!r} must be a finite number > 0", where=where)
-
-
-def check_nonnegative(where: str, **values: float) -> None:
-    """`InputError` unless every value is a finite number >= 0."""
-    for key, value in values.items():
-        if not (isinstance(value, int | float) and value >= 0.0 and math.isfinite(value)):
-            raise InputError(f"{key}={value!r} must be a finite number >= 0", where=where)
-
-
-def check_choice(where: str, key: str, value: str, choices: Sequence[str]) -> None:
-    """`InputError` unless ``value`` is one of ``choices``."""
-    if value not in choices:
-        raise InputError(f"{key}={value!r} is not one of {', '.join(choices)}", where=where)
-
-
-def force_limit(plant: Plant, u_max: float | None) -> list[float]:
-    """Each corner's command limit: ``u_max``, else the file's ``force_limit`` [N] (the
-    ``velocity_limit`` [m/s] of a velocity actuator), else inf."""
-    if u_max is not None:
-        return [float(u_max)] * len(plant.corners)
-    limits = []
-    for s in plant.suspensions:
-        limit = None if s is None else (s.velocity_limit if s.actuator == "velocity"
-                                        else s.force_limit)
-        limits.append(limit or math.inf)
-    return limits
-
-
-# -- PID ---------------------------------------------------------------------------------------
 _MEASURED = ("body.z", "body.v", "susp.travel")
 
 

@@ -50,7 +50,7 @@ from ..simulation.hook import KernelController
 from ..simulation.laws import LAW_SMC
 from ..vehicle import Vehicle
 from .base import DEFAULT_SAMPLE_TIME
-from .pid import (
+from .nonlinear import (
     FamilyKey,
     NonlinearFamily,
     body_velocity,

@@ -32,6 +32,7 @@ from scipy.linalg import expm
 
 from ..errors import InputError
 from ..linear import LinearModel
+from ..network import Network
 from .loads import FIELD_KEYS, ChassisGeometry
 
 if TYPE_CHECKING:
@@ -209,16 +210,44 @@ def single_track_matrices(geom: ChassisGeometry, speed: float) -> tuple[np.ndarr
                          where=FIELD_KEYS["yaw_inertia"])
     c_f, c_r = axle_cornering_stiffness(geom)
     a, b = cg_to_axles(geom)
-    m, inertia = geom.total_mass, geom.yaw_inertia
-    # axle side forces F = S x + T delta, x = (v_y, r)
-    front_row, rear_row = np.array([-c_f / v, -c_f * a / v]), np.array([-c_r / v, c_r * b / v])
-    A = np.vstack([(front_row + rear_row) / m - np.array([0.0, v]),
-                   (a * front_row - b * rear_row) / inertia])
-    B = np.array([[c_f / m], [a * c_f / inertia]])
-    C = np.vstack([[0.0, 1.0], (front_row + rear_row) / m, [1.0, 0.0], [1.0 / v, 0.0],
-                   front_row, rear_row])
-    D = np.array([[0.0], [c_f / m], [0.0], [0.0], [c_f], [0.0]])
-    return A, B, C, D
+    m = geom.total_mass
+    # the car as a network in the road plane: lateral displacement and yaw of the CG; each
+    # tyre a damper C / v from its axle to the road (its slip angle is the axle's lateral
+    # velocity over v), the steered front wheel a load C_f delta; the frame moves at v
+    net = Network()
+    net.coordinate("lat.y", m)
+    net.coordinate("yaw", geom.yaw_inertia, kind="rotation")
+    net.point("axle.front", {"lat.y": 1.0, "yaw": a})
+    net.point("axle.rear", {"lat.y": 1.0, "yaw": -b})
+    net.point("road", {})
+    net.damper("tire.front", "axle.front", "road", c_f / v)
+    net.damper("tire.rear", "axle.rear", "road", c_r / v)
+    net.rate_coupling("lat.y", "yaw", m * v)
+    net.load("steer.delta", {"lat.y": c_f, "yaw": a * c_f})
+    asm = net.assemble()
+    rate, lat_v = asm.coordinate_rows("yaw", 1), asm.coordinate_rows("lat.y", 1)
+    rows = {
+        "yaw_rate": rate,
+        "lat.a": _combine((asm.coordinate_rows("lat.y", 2), 1.0), (rate, v)),  # v_y' + v r
+        "lat.v": lat_v,
+        "sideslip": _combine((lat_v, 1.0 / v)),
+        "tire.front.side_force": _combine((asm.element_force("tire.front"), 1.0),
+                                          (asm.input_row("steer.delta"), c_f)),
+        "tire.rear.side_force": asm.element_force("tire.rear"),
+    }
+    # no stiffness: displacement and heading never feed back, the rates are the states
+    n = len(asm.coordinates)
+    C = np.array([rows[o][0] for o in OUTPUTS])
+    if np.any(asm.A[n:, :n]) or np.any(C[:, :n]):
+        raise AssertionError("the single-track network depends on its displacements")
+    return (asm.A[n:, n:], asm.B[n:], np.ascontiguousarray(C[:, n:]),
+            np.array([rows[o][1] for o in OUTPUTS]))
+
+
+def _combine(*terms: tuple[tuple[np.ndarray, np.ndarray], float]
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """Rows ``sum(factor * rows)`` over ``(rows, factor)`` terms."""
+    return (sum(f * r[0] for r, f in terms), sum(f * r[1] for r, f in terms))
 
 
 def single_track_model(geom: ChassisGeometry, speed: float) -> LinearModel:

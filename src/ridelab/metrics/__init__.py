@@ -4,11 +4,8 @@ from __future__ import annotations
 
 from ridelab.metrics.comfort import (
     COMFORT_BANDS,
-    WEIGHTINGS,
     BasicMethodCheck,
     ComfortResult,
-    FilterError,
-    WeightingParameters,
     check_basic_method,
     comfort_label,
     comfort_reactions,
@@ -20,13 +17,6 @@ from ridelab.metrics.comfort import (
     vector_sum,
     weighted_rms,
     weighted_signal,
-    weighting_filter,
-    weighting_filter_error,
-    weighting_magnitude,
-    weighting_parameters,
-    weighting_response,
-    weighting_statespace,
-    weighting_tf,
 )
 from ridelab.metrics.ride import (
     ActuatorMetrics,
@@ -48,6 +38,18 @@ from ridelab.metrics.transient import (
     settling_time,
     step_metrics,
     transient_metrics,
+)
+from ridelab.metrics.weighting import (
+    WEIGHTINGS,
+    FilterError,
+    WeightingParameters,
+    weighting_filter,
+    weighting_filter_error,
+    weighting_magnitude,
+    weighting_parameters,
+    weighting_response,
+    weighting_statespace,
+    weighting_tf,
 )
 
 __all__ = [

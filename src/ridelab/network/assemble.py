@@ -172,6 +172,8 @@ def assemble(net: Network) -> Assembly:
     Qx_static = Qx.copy()  # the weights stand where the file puts them (design positions)
     for coord, k in net._stiffness:
         Qx[rows.index[coord], rows.index[coord]] -= k
+    for coord, rate_of, c in net._coupling:
+        Qx[rows.index[coord], n + rows.index[rate_of]] -= c
     for load in net._loads:
         col = rows.input_index[load.input]
         for coord, c in load.terms.items():

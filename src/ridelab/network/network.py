@@ -121,6 +121,7 @@ class Network:
         self._loads: list[_Load] = []
         self._masses: list[_Mass] = []
         self._stiffness: list[tuple[str, float]] = []
+        self._coupling: list[tuple[str, str, float]] = []
         self._inputs: list[str] = []
         self._internal: list[str] = []
 
@@ -230,6 +231,16 @@ class Network:
         """
         self._require_coords(coord)
         self._stiffness.append((coord, float(stiffness)))
+
+    def rate_coupling(self, coord: str, rate_of: str, coefficient: float) -> None:
+        """A generalised force ``-coefficient * q'_rate_of`` on ``coord``, of either sign and
+        not symmetric [N s/m, N s or N m s].
+
+        Used for the moving frame of the single-track model: the lateral equation of a car
+        yawing at ``r`` while driving at ``v`` carries the centripetal term ``m v r``.
+        """
+        self._require_coords(coord, rate_of)
+        self._coupling.append((coord, rate_of, float(coefficient)))
 
     def load(self, input_name: str, terms: Mapping[str, float]) -> str:
         """Generalised force ``u * c`` on coordinates (force [N] or moment [N m] per unit u)."""

@@ -18,7 +18,7 @@ import numpy as np
 from ..analysis.frequency import frequency_response
 from ..errors import InputError
 from ..linear import LinearModel
-from ..metrics.comfort import weighting_magnitude, weighting_parameters
+from ..metrics.weighting import weighting_magnitude, weighting_parameters
 from .figures import save_figure
 
 __all__ = ["plot_weighted_sensitivity"]

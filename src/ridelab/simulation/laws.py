@@ -10,7 +10,7 @@ share one packing rule: ``p`` starts with ``[n_corners, ny, n_signals_per_corner
 block_length]`` and a mixing matrix ``W`` of shape ``(n_corners * n_signals_per_corner, ny)``,
 row-major, so the law works on derived signals ``s = W y`` (a corner's body velocity as a
 combination of state measurements, for instance); then follow equal-sized per-corner blocks
-whose layout each law documents. `ridelab.controllers.pid.pack_law` builds them.
+whose layout each law documents. `ridelab.controllers.nonlinear.pack_law` builds them.
 """
 
 from __future__ import annotations
