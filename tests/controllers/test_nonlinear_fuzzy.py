@@ -132,3 +132,19 @@ def test_spec_keys_and_errors(car):
                          "suspension.damping_max": 4000.0})
     with pytest.raises(InputError, match="force actuator"):
         design_fuzzy(semi)
+
+
+def test_observer_model_is_the_quarter_car_in_relative_coordinates():
+    from ridelab.controllers.fuzzy import _relative_model
+    from ridelab.controllers.sliding import QuarterCar
+
+    mb, mw, k, c, kt, ct, tau = 300.0, 60.0, 16000.0, 1000.0, 190000.0, 50.0, 0.4
+    A, B, C, D = _relative_model(QuarterCar(mb, mw, k, c, kt, ct), tau)
+    # [travel, tyre deflection, z_b', z_w', v_r], written out from the two-mass equations
+    ab = [-k / mb, 0, -c / mb, c / mb, 0]
+    aw = [k / mw, -kt / mw, c / mw, -(c + ct) / mw, ct / mw]
+    expected = [[0, 0, 1, -1, 0], [0, 0, 0, 1, -1], ab, aw, [0, 0, 0, 0, -1 / tau]]
+    np.testing.assert_allclose(A, expected, rtol=1e-13, atol=1e-12)
+    np.testing.assert_allclose(B, [0, 0, 1 / mb, -1 / mw, 0], rtol=1e-13)
+    np.testing.assert_allclose(C, [ab, aw, [1, 0, 0, 0, 0]], rtol=1e-13, atol=1e-12)
+    np.testing.assert_allclose(D, [1 / mb, -1 / mw, 0], rtol=1e-13)

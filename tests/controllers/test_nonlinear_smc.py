@@ -131,3 +131,16 @@ def test_spec_keys_and_errors(car):
     with pytest.raises(InputError, match="force actuator"):
         design_smc(semi)
     assert math.isinf(design_smc(car).params[-2])  # no force limit in the file
+
+
+def test_quarter_car_network_matrices_are_the_textbook_quarter_car():
+    from ridelab.controllers.sliding import QuarterCar
+
+    mb, mw, k, c, kt, ct = 300.0, 60.0, 16000.0, 1000.0, 190000.0, 50.0
+    A, B, E = QuarterCar(mb, mw, k, c, kt, ct).matrices()
+    # x = [z_b, z_w, z_b', z_w']: the two-mass textbook equations, written out
+    expected = [[0, 0, 1, 0], [0, 0, 0, 1], [-k / mb, k / mb, -c / mb, c / mb],
+                [k / mw, -(k + kt) / mw, c / mw, -(c + ct) / mw]]
+    np.testing.assert_allclose(A, expected, rtol=1e-13, atol=1e-12)
+    np.testing.assert_allclose(B, [0, 0, 1 / mb, -1 / mw], rtol=1e-13)
+    np.testing.assert_allclose(E, [0, 0, 0, kt / mw], rtol=1e-13)

@@ -170,15 +170,38 @@ class RoadObserver:
 
 
 def _relative_model(qc: QuarterCar, tau_r: float) -> tuple[np.ndarray, ...]:
-    mb, mw, k, c = qc.body_mass, qc.wheel_mass, qc.stiffness, qc.damping
-    kt, ct = qc.tire_stiffness, qc.tire_damping
-    ab = np.array([-k / mb, 0.0, -c / mb, c / mb, 0.0])
-    aw = np.array([k / mw, -kt / mw, c / mw, -(c + ct) / mw, ct / mw])
-    A = np.array([[0.0, 0.0, 1.0, -1.0, 0.0], [0.0, 0.0, 0.0, 1.0, -1.0], ab, aw,
-                  [0.0, 0.0, 0.0, 0.0, -1.0 / tau_r]])
-    B = np.array([0.0, 0.0, 1.0 / mb, -1.0 / mw, 0.0])
-    C = np.vstack([ab, aw, [1.0, 0.0, 0.0, 0.0, 0.0]])
-    D = np.array([1.0 / mb, -1.0 / mw, 0.0])
+    """The observer's model: the corner's quarter car (its network) in the coordinates
+    ``[travel, tyre deflection, z_b', z_w', v_r]``, the road velocity ``v_r`` a first-order
+    Markov process of time constant ``tau_r`` [s] (the road model is the observer's)."""
+    asm = qc.network().assemble()
+    col = {u: i for i, u in enumerate(asm.inputs)}
+    # x = [z_b, z_w, z_b', z_w'] = S r + z_r [1, 1, 0, 0] with r the relative coordinates
+    S = np.zeros((4, 5))
+    S[0, :2] = S[1, 1] = S[2, 2] = S[3, 3] = 1.0
+
+    def relative(rows: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, float]:
+        cx, cw = rows
+        if abs(cx[0] + cx[1] + cw[col["road.z"]]) > 1e-9 * max(np.max(np.abs(cx)), 1.0):
+            raise ComputationError("the quarter car depends on the road height itself")
+        r = cx @ S
+        r[4] += cw[col["road.v"]]
+        return r, float(cw[col["act.force"]])
+
+    def difference(of: str, a: str, b: str) -> tuple[np.ndarray, np.ndarray]:
+        (xa, wa), (xb, wb) = getattr(asm, of)(a), getattr(asm, of)(b)
+        return xa - xb, wa - wb
+
+    ab, db = relative(asm.acceleration("body.z"))
+    aw, dw = relative(asm.acceleration("wheel.z"))
+    travel_rate, _ = relative(difference("velocity", "body.z", "wheel.z"))
+    tyre_rate, _ = relative(difference("velocity", "wheel.z", "road"))
+    travel, _ = relative(difference("displacement", "body.z", "wheel.z"))
+    road = np.zeros(5)
+    road[4] = -1.0 / tau_r
+    A = np.vstack([travel_rate, tyre_rate, ab, aw, road])
+    B = np.array([0.0, 0.0, db, dw, 0.0])
+    C = np.vstack([ab, aw, travel])
+    D = np.array([db, dw, 0.0])
     return A, B, C, D
 
 

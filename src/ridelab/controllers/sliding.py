@@ -46,6 +46,7 @@ import scipy.signal
 
 from ..errors import ComputationError, InputError
 from ..linear import LinearModel
+from ..network import Network
 from ..simulation.hook import KernelController
 from ..simulation.laws import LAW_SMC
 from ..vehicle import Vehicle
@@ -90,16 +91,24 @@ class QuarterCar:
     tire_stiffness: float
     tire_damping: float
 
+    def network(self) -> Network:
+        """The quarter car as a network: ``body.z`` on ``wheel.z`` (spring and damper ``susp``,
+        force actuator ``act``), the tyre to the road (inputs ``road.z``, ``road.v``)."""
+        net = Network()
+        net.coordinate("body.z", self.body_mass)
+        net.coordinate("wheel.z", self.wheel_mass)
+        net.ground("road")
+        net.spring("susp", "body.z", "wheel.z", self.stiffness)
+        net.damper("susp", "body.z", "wheel.z", self.damping)
+        net.tire("tire", "wheel.z", "road", self.tire_stiffness, self.tire_damping)
+        net.force_actuator("act", "body.z", "wheel.z")
+        return net
+
     def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """A, B (force), E (road displacement) of ``x = [z_b, z_w, z_b', z_w']``."""
-        mb, mw, k, c = self.body_mass, self.wheel_mass, self.stiffness, self.damping
-        kt = self.tire_stiffness
-        A = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0],
-                      [-k / mb, k / mb, -c / mb, c / mb],
-                      [k / mw, -(k + kt) / mw, c / mw, -(c + self.tire_damping) / mw]])
-        B = np.array([0.0, 0.0, 1.0 / mb, -1.0 / mw])
-        E = np.array([0.0, 0.0, 0.0, kt / mw])
-        return A, B, E
+        asm = self.network().assemble()
+        column = {u: i for i, u in enumerate(asm.inputs)}
+        return asm.A, asm.B[:, column["act.force"]], asm.B[:, column["road.z"]]
 
 
 def _feedthrough(model: LinearModel, output: str, inp: str) -> float:
