@@ -106,3 +106,14 @@ def test_simulate_outputs_option(run_json):
                     "body.a,seat.fl.a")
     assert {"body.a", "seat.fl.a"} <= set(data["peak"])
     assert "head.fl.a" not in data["peak"]
+
+
+def test_written_files_get_the_usual_permissions(tmp_path):
+    import os
+
+    from ridelab.fileio import atomic_write_text
+
+    path = atomic_write_text(tmp_path / "out.txt", "x")
+    mask = os.umask(0o022)
+    os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~mask  # not mkstemp's 0600

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
@@ -41,8 +42,8 @@ def simulate_cmd(
     """Time simulation; prints peak and RMS of every signal."""
     car = open_vehicle(file)
     v = parse_quantity(speed, "speed", name="--speed")
-    if v < 0:
-        check_positive(v, "--speed")
+    if not (math.isfinite(v) and v >= 0.0):
+        raise InputError(f"value {v!r} must be a finite number >= 0 [m/s]", where="--speed")
     t_end = check_positive(parse_quantity(duration, "time", name="--duration"), "--duration")
     step = check_positive(parse_quantity(dt, "time", name="--dt"), "--dt")
     with stage(f"simulating {car.name}", quiet=quiet or json):
