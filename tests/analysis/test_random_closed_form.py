@@ -11,6 +11,7 @@ from numpy.testing import assert_allclose
 from scipy.linalg import schur, solve_continuous_lyapunov
 
 import ridelab
+from closed_forms import CS, KS, KT, MS, MU, quarter_car_variances, white_velocity_intensity
 from ridelab.analysis._shaping import _track_filter
 from ridelab.analysis.covariance import _block_covariance, _Subsystem
 from ridelab.analysis.random import covariance_rms, fitted_track_coherence, spectral_rms
@@ -18,39 +19,6 @@ from ridelab.roads import N0, class_level, iso8608_variance, track_coherence
 
 SPEED = 20.0  # m/s
 WIDE = (1e-5, 1e3)  # cycles/m: the ISO road over 8 decades, nearly white road velocity
-
-# mathworks-quarter (MathWorks active-suspension example): kg, N/m, N s/m
-MS, MU, KS, CS, KT = 300.0, 60.0, 16000.0, 1000.0, 190000.0
-
-
-def white_velocity_intensity(road_class: str, speed: float) -> float:
-    """q [m^2/s] with E[ż_r(t) ż_r(t+τ)] = q δ(τ) for an ISO 8608 road of waviness 2.
-
-    G_d(n) = G0 n0² / n², so at speed v the road velocity ż_r = v dz/dx has the one-sided
-    temporal PSD (2π f)² G_d(f / v) / v = 4π² G0 n0² v, constant; a one-sided PSD 2q.
-    """
-    return 2.0 * math.pi**2 * class_level(road_class) * N0**2 * speed
-
-
-def quarter_car_variances(q: float) -> dict[str, float]:
-    """Classic quarter-car variances for white road velocity of intensity q (no tyre damping).
-
-    ms z̈s = −ks (zs − zu) − cs (żs − żu);  mu z̈u = ks (zs − zu) + cs (żs − żu) − kt (zu − zr).
-    With Δ(s) = ms mu s⁴ + cs (ms + mu) s³ + (ks (ms + mu) + kt ms) s² + cs kt s + ks kt the
-    transfer functions from ż_r are: body acceleration kt (cs s² + ks s) / Δ, suspension travel
-    −kt ms s / Δ, tyre deflection −(ms mu s³ + cs (ms + mu) s² + ks (ms + mu) s) / Δ. The
-    fourth-order mean-square integral (James, Nichols & Phillips 1947; Newland, "Random
-    Vibrations", appendix 1), var = (q / 2π) ∫ |H(jω)|² dω, simplifies to the forms below.
-    """
-    m = MS + MU
-    return {
-        "body.a": q / (2.0 * MS**2) * (KT * CS + KS**2 * m / CS),
-        "susp.travel": q * m / (2.0 * CS),
-        "tire.defl": q / (2.0 * CS * KT**2 * MS**2) * (
-            KT**2 * MS**2 * MU + KT * CS**2 * m**2 - 2.0 * KT * KS * MS * MU * m
-            + KS**2 * m**3),
-    }
-
 
 def test_closed_forms_solve_the_quarter_car_lyapunov_equation():
     """The formulas, checked against the 4-state equations written out here (not ridelab)."""

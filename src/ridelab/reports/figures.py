@@ -17,7 +17,8 @@ from ..analysis.frequency import FrequencyResponse
 from ..errors import InputError
 from ..fileio import atomic_path
 
-__all__ = ["FIGURE_FORMATS", "plot_frequency_responses", "plot_time_histories", "save_figure"]
+__all__ = ["FIGURE_FORMATS", "plot_frequency_responses", "plot_time_histories", "plot_trade_off",
+           "save_figure"]
 
 FIGURE_FORMATS = (".png", ".svg", ".pdf")
 
@@ -116,5 +117,40 @@ def plot_time_histories(result, names: Sequence[str],
         ax.legend(fontsize=8, loc="upper right")
     axes[-1, 0].set_xlabel("time [s]")
     axes[0, 0].set_title(title or str(result.metadata.get("vehicle", "")))
+    fig.tight_layout()
+    return save_figure(fig, path) if path is not None else fig
+
+
+def plot_trade_off(sweep, x: str, y: str, path: str | os.PathLike[str] | None = None
+                   ) -> plt.Figure | Path:
+    """Two objectives of a `SweepResult` against each other: every design, and the Pareto
+    front of these two objectives as a line through its designs.
+
+    Raises
+    ------
+    InputError
+        ``x`` or ``y`` is not an objective of the sweep.
+    """
+    from ..linear import unknown_name
+    from ..sweep.pareto import pareto_front
+
+    for name in (x, y):
+        if name not in sweep.objectives:
+            raise unknown_name("objective", name, list(sweep.objectives))
+    ok = [d for d in sweep.designs if np.isfinite(d[x]) and np.isfinite(d[y])]
+    on = pareto_front([[d[x], d[y]] for d in ok]) if ok else np.zeros(0, bool)
+    front = sorted((d for d, flag in zip(ok, on, strict=True) if flag), key=lambda d: d[x])
+    fig, ax = plt.subplots(figsize=(6.5, 4.8))
+    ax.scatter([d[x] for d in ok], [d[y] for d in ok], s=12, color="0.6", label="designs")
+    ax.plot([d[x] for d in front], [d[y] for d in front], "o-", color="C3", markersize=4,
+            linewidth=1.2, label="Pareto front of these two")
+    units = sweep.metadata.get("units", {})
+    ax.set_xlabel(f"{x} [{units.get(x, '-')}]")
+    ax.set_ylabel(f"{y} [{units.get(y, '-')}]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    meta = sweep.metadata
+    ax.set_title(f"{meta.get('vehicle', '')}: {meta.get('road', '')} at "
+                 f"{meta.get('speed', 0):g} m/s ({', '.join(sweep.parameters)})", fontsize=9)
     fig.tight_layout()
     return save_figure(fig, path) if path is not None else fig

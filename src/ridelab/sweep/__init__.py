@@ -1,0 +1,16 @@
+"""Design sweeps: a grid of vehicle parameters, each design's random-road RMS, the Pareto front.
+
+`sweep_rms` evaluates every design of a grid (`design_grid`, values from `parse_values`) by
+covariance analysis on an ISO 8608 road, optionally under a linear controller designed for each
+design, and returns a `SweepResult`; `pareto_front` finds the designs no other design beats on
+every objective.
+"""
+
+from __future__ import annotations
+
+from .grid import MAX_DESIGNS, design_grid, parse_values
+from .pareto import pareto_front
+from .run import SweepResult, sweep_rms
+
+__all__ = ["MAX_DESIGNS", "SweepResult", "design_grid", "pareto_front", "parse_values",
+           "sweep_rms"]

@@ -1,0 +1,240 @@
+"""`sweep_rms`: every design of a grid on a random road, by covariance analysis."""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..analysis import covariance_rms
+from ..errors import InputError, RidelabError
+from ..linear import unknown_name
+from ..vehicle import Vehicle
+from .grid import design_grid
+from .pareto import pareto_front
+
+__all__ = ["SweepResult", "sweep_rms"]
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Every design of a sweep with its objectives.
+
+    Attributes
+    ----------
+    parameters : tuple of str
+        the swept file keys.
+    objectives : tuple of str
+        RMS keys, minimised (``<output>`` or ``<output>@<weighting>``) [their units].
+    designs : tuple of dict
+        per design: the parameters' values, then each objective's RMS (NaN for a failed
+        design), ``"pareto"`` (on the front) and ``"error"`` (why a design failed, or "").
+    metadata : dict
+        vehicle, road, speed, controller, designs, failed, units (of each objective).
+    """
+
+    parameters: tuple[str, ...]
+    objectives: tuple[str, ...]
+    designs: tuple[dict[str, Any], ...]
+    metadata: Mapping[str, Any] = field(default_factory=dict)
+
+    def to_pandas(self):
+        """One row per design: parameters, objectives, ``pareto``, ``error``."""
+        import pandas as pd
+
+        return pd.DataFrame(list(self.designs))
+
+    def front(self) -> tuple[dict[str, Any], ...]:
+        """The Pareto-optimal designs, by the first objective."""
+        on = [d for d in self.designs if d["pareto"]]
+        return tuple(sorted(on, key=lambda d: d[self.objectives[0]]))
+
+    def best(self, objective: str) -> dict[str, Any]:
+        """The design with the lowest value of one objective.
+
+        Raises
+        ------
+        InputError
+            an objective not in this sweep, or no design succeeded.
+        """
+        if objective not in self.objectives:
+            raise unknown_name("objective", objective, list(self.objectives))
+        ok = [d for d in self.designs if math.isfinite(d[objective])]
+        if not ok:
+            raise InputError("no design of the sweep succeeded", where=objective)
+        return min(ok, key=lambda d: d[objective])
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: ``parameters``, ``objectives``, ``designs`` (NaN as None), ``best``
+        (per objective), ``pareto`` (indices of the front) and ``metadata``."""
+        designs = [{k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+                    for k, v in d.items()} for d in self.designs]
+        ok = any(math.isfinite(d[self.objectives[0]]) for d in self.designs)
+        return {"parameters": list(self.parameters), "objectives": list(self.objectives),
+                "designs": designs,
+                "best": {o: self.best(o) for o in self.objectives} if ok else {},
+                "pareto": [i for i, d in enumerate(self.designs) if d["pareto"]],
+                "metadata": dict(self.metadata)}
+
+    def to_csv(self, path: str | os.PathLike[str]) -> Path:
+        """Write the designs to CSV, atomically."""
+        from ..fileio import atomic_path
+
+        with atomic_path(path) as tmp:
+            self.to_pandas().to_csv(tmp, index=False, float_format="%.9g")
+        return Path(path)
+
+    def plot(self, path: str | os.PathLike[str] | None = None, *,
+             x: str | None = None, y: str | None = None):
+        """Two objectives against each other, the Pareto front drawn through its designs;
+        saved when ``path`` is given (PNG, SVG or PDF)."""
+        from ..reports.figures import plot_trade_off
+
+        return plot_trade_off(self, x or self.objectives[0],
+                              y or self.objectives[min(1, len(self.objectives) - 1)], path)
+
+
+def _objectives(names: Sequence[str], outputs: Sequence[str]) -> dict[str, str]:
+    """Objective keys -> ISO 2631-1 weighting by output ("" for none), checked."""
+    from ..metrics.weighting import weighting_parameters
+
+    if not names:
+        raise InputError("a sweep needs at least one objective", where="objectives")
+    weights: dict[str, str] = {}
+    for key in names:
+        output, _, weighting = key.partition("@")
+        if output not in outputs:
+            raise unknown_name("output", output, list(outputs))
+        if weighting:
+            weighting_parameters(weighting)  # an unknown weighting is refused here
+            if weights.get(output, weighting) != weighting:
+                raise InputError(f"objective {key!r}: output {output!r} already has weighting "
+                                 f"{weights[output]!r}", where="objectives")
+            weights[output] = weighting
+    return weights
+
+
+def _same_model(a: Vehicle, b: Vehicle) -> bool:
+    """Whether two designs give the same random-road RMS: same linear model, same wheels."""
+    from ..simulation import vehicle_wheels
+
+    ma, mb = a.linear_model(), b.linear_model()
+    return all(np.array_equal(getattr(ma, m), getattr(mb, m)) for m in "ABCD") and \
+        vehicle_wheels(a) == vehicle_wheels(b)
+
+
+def _shadowing(car: Vehicle, key: str) -> list[str]:
+    """More specific file keys that override ``key`` (``suspension.front.damping`` for
+    ``suspension.damping``)."""
+    *path, leaf = key.split(".")
+    node: Any = car.params.raw
+    for part in path:
+        node = node.get(part, {}) if isinstance(node, dict) else {}
+    return [f"{'.'.join(path)}.{name}.{leaf}" for name, table in
+            (node.items() if isinstance(node, dict) else ()) if isinstance(table, dict)
+            and leaf in table]
+
+
+def _check_parameters(car: Vehicle, parameters: Mapping[str, Sequence[Any]],
+                      first: Mapping[str, Any]) -> None:
+    """The first design is valid, and each parameter changes the model (a key that a more
+    specific table overrides, or that the model does not use, would sweep nothing)."""
+    base = car.modified(first)
+    for key, values in parameters.items():
+        if len(values) < 2:
+            continue
+        try:
+            other = car.modified({**first, key: values[1]})
+        except RidelabError:
+            continue  # that design will fail on its own, with its reason
+        if _same_model(base, other):
+            shadow = _shadowing(car, key)
+            hint = (f"the file's {', '.join(shadow)} override it" if shadow else
+                    "the model does not depend on it")
+            raise InputError(f"changing {key} from {values[0]!r} to {values[1]!r} does not "
+                             f"change the model: {hint}", where=key)
+
+
+def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
+              objectives: Sequence[str], road: str = "iso8608:C", speed: float = 20.0,
+              controller: str = "passive",
+              band: tuple[float, float] | None = None) -> SweepResult:
+    """Random-road RMS of every design of a grid of vehicle parameters, and its Pareto front.
+
+    Parameters
+    ----------
+    car : Vehicle
+        the base design.
+    parameters : mapping of str to sequence
+        dotted file keys (as `Vehicle.modified` takes them) to their values; every
+        combination is a design.
+    objectives : sequence of str
+        RMS keys to minimise: an output (``tire.fl.load``), or an output and an ISO 2631-1
+        weighting (``seat.fl.a@Wk``).
+    road : str
+        an ISO 8608 road of waviness 2 (e.g. ``iso8608:C``).
+    speed : float
+        [m/s], > 0.
+    controller : str
+        ``"passive"`` or a linear controller spec (``"lqr"``, ``"hinf:beta=0.5"``), designed
+        anew for every design.
+    band : tuple of float, optional
+        the road's spatial-frequency band [cycles/m] (default as `covariance_rms`).
+
+    Returns
+    -------
+    SweepResult
+        a design whose vehicle file is invalid, whose controller cannot be designed or whose
+        closed loop is unstable keeps NaN objectives and the reason in ``error``.
+
+    Raises
+    ------
+    InputError
+        an unknown objective, parameter key (tried on the first design), road or controller
+        family; a grid too large.
+    """
+    from ..controllers import closed_loop, parse_controller
+    from ..roads import Iso8608Road, parse_road
+    from ..simulation import vehicle_wheels
+
+    if not (isinstance(speed, int | float) and math.isfinite(speed) and speed > 0):
+        raise InputError(f"speed {speed!r} must be a finite number > 0 [m/s]", where="speed")
+    grid = design_grid(parameters)
+    profile = parse_road(road)
+    if not isinstance(profile, Iso8608Road) or profile.waviness != 2.0:
+        raise InputError(f"road {road!r} must be an ISO 8608 random road of waviness 2 "
+                         "(iso8608:<class>): the sweep uses covariance analysis", where="road")
+    weights = _objectives(objectives, car.linear_model().outputs)
+    _check_parameters(car, parameters, grid[0])  # a wrong key fails the sweep, not each design
+    if controller != "passive" and not hasattr(parse_controller(controller, car), "A"):
+        raise InputError(f"controller {controller!r} is nonlinear: a sweep needs a linear "
+                         "controller (its RMS comes from covariance analysis)",
+                         where="controller")
+    designs = []
+    for values in grid:
+        row: dict[str, Any] = dict(values)
+        try:
+            design = car.modified(values)
+            target: Any = design
+            if controller != "passive":
+                target = closed_loop(design.linear_model(), parse_controller(controller, design))
+            res = covariance_rms(target, road, speed=speed, weighting=weights or None,
+                                 wheels=vehicle_wheels(design), band=band)
+            row.update({o: float(res[o]) for o in objectives}, error="")
+        except RidelabError as exc:  # this design only: invalid, unstable, not designable
+            row.update(dict.fromkeys(objectives, math.nan), error=str(exc))
+        designs.append(row)
+    on = pareto_front(np.array([[d[o] for o in objectives] for d in designs]))
+    for d, flag in zip(designs, on, strict=True):
+        d["pareto"] = bool(flag)
+        d["error"] = d.pop("error")  # last column
+    units = car.linear_model().units
+    meta = {"vehicle": car.name, "road": road, "speed": float(speed), "controller": controller,
+            "designs": len(designs), "failed": sum(1 for d in designs if d["error"]),
+            "units": {o: units.get(o.partition("@")[0], "") for o in objectives}}
+    return SweepResult(tuple(parameters), tuple(objectives), tuple(designs), meta)
