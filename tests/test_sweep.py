@@ -139,7 +139,7 @@ def test_cli_sweep_json_files_and_bad_input(tmp_path, capsys):
 
 def test_a_key_that_a_more_specific_table_overrides_is_refused():
     car = ridelab.preset("sedan")  # sets suspension.front.damping and suspension.rear.damping
-    with pytest.raises(ridelab.InputError, match=r"suspension\.front\.damping.*override"):
+    with pytest.raises(ridelab.InputError, match=r"suspension\.front\.damping.*override it"):
         sweep_rms(car, {"suspension.damping": [1000.0, 2000.0]}, objectives=["body.a"])
     with pytest.raises(ridelab.InputError, match="does not depend on it"):
         sweep_rms(car, {"suspension.front.travel_limit": [0.05, 0.08]}, objectives=["body.a"])

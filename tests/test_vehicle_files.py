@@ -169,3 +169,19 @@ def test_malformed_vehicle_files_never_give_a_traceback(base, mutations, cut, tr
     assert "Traceback" not in err
     if code == 2:
         assert len(err.strip().splitlines()) == 1, err
+
+
+def test_modified_refuses_a_key_that_more_specific_tables_override():
+    car = ridelab.preset("sedan")  # gives suspension.front.damping and suspension.rear.damping
+    with pytest.raises(ridelab.InputError, match=r"suspension\.front\.damping, "
+                                                 r"suspension\.rear\.damping override it"):
+        car.modified({"suspension.damping": 3000.0})
+    changed = car.modified({"suspension.front.damping": 3000.0})
+    assert {c.name: c.suspension.damping for c in changed.params.corners}["fl"] == 3000.0
+    # a base value that still reaches some corners is fine: here the rear ones
+    raw = preset_dict("sedan")
+    raw["suspension"]["damping"] = raw["suspension"]["rear"].pop("damping")
+    partial = ridelab.Vehicle(ridelab.params.parse_vehicle(raw, where="test"))
+    damping = {c.name: c.suspension.damping
+               for c in partial.modified({"suspension.damping": 2500.0}).params.corners}
+    assert damping == {"fl": 1600.0, "fr": 1600.0, "rl": 2500.0, "rr": 2500.0}

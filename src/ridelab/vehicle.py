@@ -14,6 +14,7 @@ from .errors import InputError
 from .linear import LinearModel
 from .models import build_linear_model
 from .params import VehicleParams, parse_vehicle, preset_names, preset_text, read_vehicle_file
+from .params.vehicle import overriding_keys
 
 __all__ = ["Vehicle", "load_vehicle", "preset"]
 
@@ -91,7 +92,13 @@ class Vehicle:
                 node[last] = value
         if name is not None:
             raw["name"] = name
-        return Vehicle(parse_vehicle(raw, where=f"{self.name} (modified)"))
+        where = f"{self.name} (modified)"
+        for dotted, value in changes.items():
+            shadow = overriding_keys(raw, str(raw.get("model", "")), dotted)
+            if value is not None and shadow:
+                raise InputError(f"key {dotted!r} would change nothing: {', '.join(shadow)} "
+                                 "override it at every corner (change those)", where=where)
+        return Vehicle(parse_vehicle(raw, where=where))
 
 
 def preset(name: str) -> Vehicle:

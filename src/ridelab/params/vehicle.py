@@ -33,7 +33,7 @@ from .schema import (
     WheelParams,
 )
 
-__all__ = ["Corner", "VehicleParams", "parse_vehicle", "read_vehicle_file"]
+__all__ = ["Corner", "VehicleParams", "overriding_keys", "parse_vehicle", "read_vehicle_file"]
 
 MODELS: tuple[str, ...] = ("quarter", "quarter-seat", "half-pitch", "half-roll", "full")
 
@@ -309,6 +309,38 @@ def _merge_layers(raw: Mapping[str, Any], section: str, names: tuple[str, ...],
         for key, value in sub.items():
             merged[key], origin[key] = value, f"{section}.{layer}.{key}"
     return merged, origin
+
+
+def overriding_keys(raw: Mapping[str, Any], model: str, dotted: str) -> list[str]:
+    """The more specific file keys that override a per-corner key at every corner it reaches.
+
+    ``suspension.damping`` in a full car whose file also gives ``suspension.front.damping``
+    and ``suspension.rear.damping`` reaches no corner: those two are returned. An empty list
+    when the key takes effect at some corner, or is not a per-corner key (``suspension.``,
+    ``wheel.`` or ``tire.`` then a key, or a layer and a key).
+    """
+    parts = dotted.split(".")
+    layers = _LAYERS.get(model, {})
+    if parts[0] not in ("suspension", "wheel", "tire") or len(parts) not in (2, 3):
+        return []
+    section, leaf, layer = parts[0], parts[-1], parts[1] if len(parts) == 3 else None
+    table = raw.get(section)
+    if not isinstance(table, dict):
+        return []
+    winners = set()
+    for names in layers.values():
+        if layer is not None and layer not in names:
+            continue  # the key does not reach this corner at all
+        origin = f"{section}.{leaf}" if leaf in table else None
+        for name in names:
+            sub = table.get(name)
+            if isinstance(sub, dict) and leaf in sub:
+                origin = f"{section}.{name}.{leaf}"
+        if origin == dotted:
+            return []
+        if origin is not None:
+            winners.add(origin)
+    return sorted(winners)
 
 
 def _passengers(raw: Mapping[str, Any], params: VehicleParams,

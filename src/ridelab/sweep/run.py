@@ -128,22 +128,10 @@ def _same_model(a: Vehicle, b: Vehicle) -> bool:
         vehicle_wheels(a) == vehicle_wheels(b)
 
 
-def _shadowing(car: Vehicle, key: str) -> list[str]:
-    """More specific file keys that override ``key`` (``suspension.front.damping`` for
-    ``suspension.damping``)."""
-    *path, leaf = key.split(".")
-    node: Any = car.params.raw
-    for part in path:
-        node = node.get(part, {}) if isinstance(node, dict) else {}
-    return [f"{'.'.join(path)}.{name}.{leaf}" for name, table in
-            (node.items() if isinstance(node, dict) else ()) if isinstance(table, dict)
-            and leaf in table]
-
-
 def _check_parameters(car: Vehicle, parameters: Mapping[str, Sequence[Any]],
                       first: Mapping[str, Any]) -> None:
-    """The first design is valid, and each parameter changes the model (a key that a more
-    specific table overrides, or that the model does not use, would sweep nothing)."""
+    """The first design is valid (`Vehicle.modified` refuses a key that more specific tables
+    override), and each parameter changes the model: one it does not use would sweep nothing."""
     base = car.modified(first)
     for key, values in parameters.items():
         if len(values) < 2:
@@ -153,11 +141,9 @@ def _check_parameters(car: Vehicle, parameters: Mapping[str, Sequence[Any]],
         except RidelabError:
             continue  # that design will fail on its own, with its reason
         if _same_model(base, other):
-            shadow = _shadowing(car, key)
-            hint = (f"the file's {', '.join(shadow)} override it" if shadow else
-                    "the model does not depend on it")
             raise InputError(f"changing {key} from {values[0]!r} to {values[1]!r} does not "
-                             f"change the model: {hint}", where=key)
+                             "change the model: the random-road RMS does not depend on it",
+                             where=key)
 
 
 def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
