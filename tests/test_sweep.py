@@ -143,3 +143,15 @@ def test_a_key_that_a_more_specific_table_overrides_is_refused():
         sweep_rms(car, {"suspension.damping": [1000.0, 2000.0]}, objectives=["body.a"])
     with pytest.raises(ridelab.InputError, match="does not depend on it"):
         sweep_rms(car, {"suspension.front.travel_limit": [0.05, 0.08]}, objectives=["body.a"])
+
+
+def test_a_linked_parameter_sets_every_key_it_names():
+    car = ridelab.preset("sedan")
+    linked = "suspension.front.damping+suspension.rear.damping"
+    res = sweep_rms(car, {linked: [1200.0, 2400.0]}, objectives=["seat.fl.a@Wk"])
+    for design in res.designs:
+        both = car.modified({"suspension.front.damping": design[linked],
+                             "suspension.rear.damping": design[linked]})
+        expected = ridelab.analysis.covariance_rms(both, "iso8608:C", speed=20.0,
+                                                   weighting={"seat.fl.a": "Wk"})
+        assert design["seat.fl.a@Wk"] == pytest.approx(expected["seat.fl.a@Wk"], rel=1e-12)

@@ -50,8 +50,8 @@ def _objectives(text: str, outputs: tuple[str, ...]) -> list[str]:
 def sweep_cmd(
     file: Annotated[str, typer.Argument(help="Vehicle file or preset name.")],
     set_: Annotated[list[str], typer.Option(
-        "--set", help="KEY=VALUES, repeatable: a file key and its values, start:stop:count "
-                      "or a,b,c.")] = [],  # noqa: B006 - typer's repeatable option
+        "--set", help="KEY=VALUES, repeatable: a file key (KEY1+KEY2 sets both) and its "
+                      "values, start:stop:count or a,b,c.")] = [],  # noqa: B006 - typer's repeatable option
     objectives: Annotated[str, typer.Option(
         help="RMS keys to minimise, comma-separated; OUTPUT@Wk weights an acceleration.")
                           ] = DEFAULT_OBJECTIVES,

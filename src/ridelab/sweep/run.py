@@ -119,6 +119,11 @@ def _objectives(names: Sequence[str], outputs: Sequence[str]) -> dict[str, str]:
     return weights
 
 
+def _changes(values: Mapping[str, Any]) -> dict[str, Any]:
+    """File changes of one design: a parameter ``a+b`` sets both keys to its value."""
+    return {key: value for name, value in values.items() for key in name.split("+")}
+
+
 def _same_model(a: Vehicle, b: Vehicle) -> bool:
     """Whether two designs give the same random-road RMS: same linear model, same wheels."""
     from ..simulation import vehicle_wheels
@@ -132,12 +137,12 @@ def _check_parameters(car: Vehicle, parameters: Mapping[str, Sequence[Any]],
                       first: Mapping[str, Any]) -> None:
     """The first design is valid (`Vehicle.modified` refuses a key that more specific tables
     override), and each parameter changes the model: one it does not use would sweep nothing."""
-    base = car.modified(first)
+    base = car.modified(_changes(first))
     for key, values in parameters.items():
         if len(values) < 2:
             continue
         try:
-            other = car.modified({**first, key: values[1]})
+            other = car.modified(_changes({**first, key: values[1]}))
         except RidelabError:
             continue  # that design will fail on its own, with its reason
         if _same_model(base, other):
@@ -158,7 +163,8 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
         the base design.
     parameters : mapping of str to sequence
         dotted file keys (as `Vehicle.modified` takes them) to their values; every
-        combination is a design.
+        combination is a design. ``"suspension.front.damping+suspension.rear.damping"`` sets
+        both keys to each value.
     objectives : sequence of str
         RMS keys to minimise: an output (``tire.fl.load``), or an output and an ISO 2631-1
         weighting (``seat.fl.a@Wk``).
@@ -205,7 +211,7 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
     for values in grid:
         row: dict[str, Any] = dict(values)
         try:
-            design = car.modified(values)
+            design = car.modified(_changes(values))
             target: Any = design
             if controller != "passive":
                 target = closed_loop(design.linear_model(), parse_controller(controller, design))
