@@ -198,3 +198,13 @@ def test_streamed_peaks_and_rms_equal_those_of_the_stored_signals():
     again = res.metrics()  # now from the arrays
     for stat in ("peak", "rms"):
         assert again[stat] == pytest.approx(streamed[stat], rel=1e-10, abs=1e-300)
+
+
+def test_a_result_pickles_with_its_signals_on_demand():
+    import pickle
+
+    res = ridelab.simulate(ridelab.preset("youb-quarter-seat"), road="bump", duration=1.0,
+                           controller="lqr")
+    back = pickle.loads(pickle.dumps(res))
+    for name in ("seat.a", "act.energy", "tire.total_load"):
+        assert_allclose(back[name], res[name], rtol=0, atol=0)

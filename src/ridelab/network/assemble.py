@@ -207,6 +207,8 @@ class _StaticRows:
         self._gravity = gravity
 
     def __getattr__(self, name: str):
+        if name.startswith("__") or name == "_rows":  # unpickling: not yet set
+            raise AttributeError(name)
         return getattr(self._rows, name)
 
     def static_state(self) -> np.ndarray:

@@ -487,11 +487,7 @@ def _signals(model: LinearModel, names: Sequence[str], W: np.ndarray, Z: np.ndar
     for i, n in enumerate(split.exo):  # the inputs: columns of the history
         rows[n] = np.zeros(W.shape[1])
         rows[n][nx + i] = 1.0
-    steps = np.diff(time)
-
-    def energy(power: np.ndarray) -> np.ndarray:
-        return np.concatenate(([0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * steps)))
-
+    energy = functools.partial(_energy, np.diff(time))  # partials pickle, closures do not
     derived: dict[str, Any] = {}
     for n in rows:
         if n.startswith("act.") and n.endswith(".force") and \
@@ -503,6 +499,11 @@ def _signals(model: LinearModel, names: Sequence[str], W: np.ndarray, Z: np.ndar
             static = float(model.static[n.replace(".load", ".static_load")])
             derived[n.replace(".load", ".total_load")] = ((n,), functools.partial(np.add, static))
     return Signals(history=Z, rows=rows, derived=derived)
+
+
+def _energy(steps: np.ndarray, power: np.ndarray) -> np.ndarray:
+    """Energy [J] from power [W]: the trapezoidal running integral over the steps [s]."""
+    return np.concatenate(([0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * steps)))
 
 
 def _units(model: LinearModel, signals: Signals) -> dict[str, str]:
