@@ -307,3 +307,26 @@ def test_selected_outputs_equal_the_full_run():
     assert_allclose(few["seat.fl.a"], full["seat.fl.a"], rtol=0, atol=1e-12 * scale)
     with pytest.raises(ridelab.InputError, match=r"seat\.fl\.q"):
         simulate(car, road="bump", duration=0.5, outputs=["seat.fl.q"])
+
+
+def test_batch_hands_over_where_a_wheel_lifts_and_runs_controllers_like_single_runs():
+    from ridelab.controllers import parse_controller
+    from ridelab.simulation import Variant, simulate_batch
+
+    base = ridelab.preset("mathworks-quarter")
+    lqr = parse_controller("lqr", base)
+    high = "bump:height=0.15,length=0.6,start=1.0"  # throws the wheel off (engagement)
+    for controller in ("passive", lqr):
+        variants = [Variant(base, high, 15.0, controller=controller),
+                    Variant(base, "iso8608:C,seed=3", 15.0, controller=controller)]
+        batch = simulate_batch(variants, duration=2.0, dt=2e-4)
+        for i, var in enumerate(variants):
+            one = simulate(base, road=var.road, speed=15.0, duration=2.0, dt=2e-4,
+                           controller=controller)
+            for name in ("body.a", "tire.load", "susp.travel", "act.force"):
+                # one and the same recursion; the sums differ in order only
+                assert batch.column(name)[i] == pytest.approx(one.rms(name), rel=1e-9,
+                                                              abs=1e-12)
+                assert batch.column(name, "peak")[i] == pytest.approx(one.peak(name),
+                                                                      rel=1e-9, abs=1e-12)
+        assert batch.column("tire.load", "peak")[0] > 0.99 * (MB + MW) * G  # it did lift

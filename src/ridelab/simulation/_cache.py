@@ -2,8 +2,9 @@
 
 numba invalidates a cached function when its own source file changes, not when a function it
 calls in another module does (the kernel calls the control laws; the batch and linear kernels
-call the kernel's functions). A digest of the sources is kept beside the cache; when it
-changes, the cached kernels are removed so that they compile afresh.
+call the kernel's functions, the batch the signals' statistics). A digest of the sources is
+kept beside the cache; when it changes, the cached kernels are removed so that they compile
+afresh.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from pathlib import Path
 
 __all__ = ["refresh_kernel_cache"]
 
-_SOURCES = ("kernel.py", "laws.py", "batch.py", "linear_kernel.py")
+_SOURCES = ("kernel.py", "laws.py", "batch.py", "linear_kernel.py", "signals.py")
 
 
 def refresh_kernel_cache() -> None:

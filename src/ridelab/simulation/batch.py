@@ -17,9 +17,11 @@ import numpy as np
 from ..errors import ComputationError, InputError
 from ..roads import parse_road, wheel_inputs
 from ..vehicle import Vehicle
-from .engine import Prepared, prepare, time_grid
+from .engine import Prepared, _engagement, prepare, time_grid
 from .kernel import run
+from .linear_kernel import linear_history
 from .run import _speed, vehicle_wheels
+from .signals import STAT_BLOCK, block_statistics
 
 __all__ = ["BatchResult", "Variant", "simulate_batch"]
 
@@ -91,29 +93,41 @@ _PER_VARIANT = ("tyre_rows", "tyre_de", "tyre_static", "tyre_on", "tyre_h", "bs_
 def _run_batch(phi, partner, gh, ga, gb, E, road, x0, tyre_rows, tyre_de, tyre_static, tyre_on,
                tyre_h, bs_rows, bs_de, bs_limit, bs_k, bs_h, act_kind, act_h, act_alpha,
                act_rate, act_lo, act_hi, act_cnom, act_vrows, act_vde, act_init, act_delay,
-               meas_rows, meas_de, meas_h, ctrl_every, ctrl_kind, ctrl_p, xc0, cmd_act, W,
-               peak, sumsq, status):  # pragma: no cover - compiled
+               meas_rows, meas_de, meas_h, ctrl_every, ctrl_kind, ctrl_p, xc0, cmd_act, Wt,
+               el_rows, el_lo, el_hi, peak, sumsq, status):  # pragma: no cover - compiled
+    """Each variant as `ridelab.simulation.engine` runs it alone (linear until an element
+    engages, when nothing is commanded), then its peaks and sums of squares, a block of steps
+    at a time."""
     nvar = phi.shape[0]
     nt = E.shape[1]
-    nz, ny = W.shape[2], W.shape[1]
+    nx, nz = phi.shape[1], Wt.shape[1]
     for v in nb.prange(nvar):
         Z = np.empty((nt, nz))
-        status[v] = run(phi[v], partner[v], gh[v], ga[v], gb[v], E[road[v]], x0[v],
-                        tyre_rows[v], tyre_de[v], tyre_static[v], tyre_on[v], tyre_h[v],
-                        bs_rows[v], bs_de[v], bs_limit[v], bs_k[v], bs_h[v], act_kind[v],
-                        act_h[v], act_alpha[v], act_rate[v], act_lo[v], act_hi[v],
-                        act_cnom[v], act_vrows[v], act_vde[v], act_init[v], act_delay[v],
-                        meas_rows[v], meas_de[v], meas_h[v], ctrl_every[v], ctrl_kind[v],
-                        ctrl_p[v], xc0[v], cmd_act[v], Z)
-        for k in range(nt):
-            for i in range(ny):
-                y = 0.0
-                for j in range(nz):
-                    y += W[v, i, j] * Z[k, j]
-                a = abs(y)
-                if a > peak[v, i]:
-                    peak[v, i] = a
-                sumsq[v, i] += y * y
+        ev = E[road[v]]
+        bad, k0 = -1, 0
+        if partner.shape[1] > 0 and cmd_act[v].size == 0:
+            bad, first = linear_history(phi[v], partner[v], ga[v], gb[v], ev, x0[v],
+                                        el_rows[v], el_lo[v], el_hi[v], Z)
+            k0 = -1 if first < 0 or 0 <= bad < first else max(first - 1, 0)
+        if k0 >= 0:  # the general kernel, from the start or from the first engagement
+            start = Z[k0, :nx].copy() if k0 > 0 else x0[v].copy()
+            b = run(phi[v], partner[v], gh[v], ga[v], gb[v], ev[k0:], start, tyre_rows[v],
+                    tyre_de[v], tyre_static[v], tyre_on[v], tyre_h[v], bs_rows[v], bs_de[v],
+                    bs_limit[v], bs_k[v], bs_h[v],
+                    act_kind[v], act_h[v], act_alpha[v], act_rate[v], act_lo[v], act_hi[v],
+                    act_cnom[v], act_vrows[v], act_vde[v], act_init[v], act_delay[v],
+                    meas_rows[v], meas_de[v], meas_h[v], ctrl_every[v], ctrl_kind[v],
+                    ctrl_p[v], xc0[v], cmd_act[v], Z[k0:])
+            bad = b + k0 if b >= 0 else -1
+        status[v] = bad
+        Yt = np.empty((STAT_BLOCK, Wt.shape[2]))
+        for b0 in range(0, nt, STAT_BLOCK):
+            n = min(STAT_BLOCK, nt - b0)
+            if n == STAT_BLOCK:
+                np.dot(Z[b0: b0 + n], Wt[v], Yt)
+                block_statistics(Yt, n, peak[v], sumsq[v])
+            else:
+                block_statistics(np.dot(Z[b0: b0 + n], Wt[v]), n, peak[v], sumsq[v])
 
 
 def _signature(p: Prepared) -> tuple:
@@ -128,7 +142,11 @@ def _stack(group: list[Prepared], road: np.ndarray,
     args = [p.kernel_args() for p in group]
     out.update({name: np.stack([a[name] for a in args])
                 for name in ("phi", "partner", "gh", "ga", "gb", "x0")})
-    out.update(E=np.stack(E), road=road, W=np.stack([p.W for p in group]))
+    engagement = [_engagement(p) for p in group]
+    out.update(E=np.stack(E), road=road, Wt=np.stack([p.W.T for p in group]),
+               el_rows=np.stack([e[0] for e in engagement]),
+               el_lo=np.stack([e[1] for e in engagement]),
+               el_hi=np.stack([e[2] for e in engagement]))
     return {k: np.ascontiguousarray(v) for k, v in out.items()}
 
 

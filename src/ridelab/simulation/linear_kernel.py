@@ -13,8 +13,7 @@ import numpy as np
 
 from .kernel import BLOCK, forcing_block
 
-__all__ = ["groups_of", "run_linear"]
-
+__all__ = ["groups_of", "linear_history", "run_linear"]
 
 
 @nb.njit(cache=True)
@@ -77,6 +76,55 @@ def _first_outside(z_out, rows, lo, hi, k0, k1):  # pragma: no cover - compiled
     return -1
 
 
+@nb.njit(cache=True)
+def _modal_parts(phi, partner, ga, gb):  # pragma: no cover - compiled
+    """Each state's own and partner coefficient of ``phi``, and the stacked forcing matrix."""
+    nx = phi.shape[0]
+    diag = np.zeros(nx)
+    off = np.zeros(nx)
+    for i in range(nx):
+        diag[i] = phi[i, i]
+        off[i] = phi[i, partner[i]] if partner[i] != i else 0.0
+    return diag, off, np.vstack((ga, gb))
+
+
+@nb.njit(cache=True)
+def _inputs_into(z_out, E, nx, k0, k1):  # pragma: no cover - compiled
+    """Steps k0 .. k1 - 1 of the history's input columns: ``E``, then zero held inputs."""
+    ne = E.shape[1]
+    for k in range(k0, k1):
+        for j in range(ne):
+            z_out[k, nx + j] = E[k, j]
+        for j in range(nx + ne, z_out.shape[1]):
+            z_out[k, j] = 0.0
+
+
+@nb.njit(cache=True)
+def _first_non_finite(z_out, nx):  # pragma: no cover - compiled
+    """The first step whose state is not finite, or -1 (a linear recursion that leaves the
+    finite numbers never returns: the last step shows whether it did)."""
+    nt = z_out.shape[0]
+    for i in range(nx):
+        if not np.isfinite(z_out[nt - 1, i]):
+            for k in range(nt):
+                for j in range(nx):
+                    if not np.isfinite(z_out[k, j]):
+                        return k
+    return -1
+
+
+@nb.njit(cache=True)
+def linear_history(phi, partner, ga, gb, E, x0, rows, lo, hi,
+                   z_out):  # pragma: no cover - compiled
+    """`run_linear` on one thread (for callers that run many variants in parallel)."""
+    nt = E.shape[0]
+    nx = phi.shape[0]
+    diag, off, g = _modal_parts(phi, partner, ga, gb)
+    _sweep(diag, off, partner, 0, nx, g, E, x0, z_out)
+    _inputs_into(z_out, E, nx, 0, nt)
+    return _first_non_finite(z_out, nx), _first_outside(z_out, rows, lo, hi, 0, nt)
+
+
 @nb.njit(parallel=True, cache=True)
 def run_linear(phi, partner, cuts, ga, gb, E, x0, rows, lo, hi,
                z_out):  # pragma: no cover - compiled
@@ -87,41 +135,21 @@ def run_linear(phi, partner, cuts, ga, gb, E, x0, rows, lo, hi,
     ``rows`` (on the history, shape (n, nz)) leaves its interval ``lo .. hi``: where a
     nonlinear element engages and the linear run stops being the answer.
 
-    Returns ``(first non-finite step, first step outside)``, each -1 for none (a linear
-    recursion that leaves the finite numbers never returns: the last step shows it).
+    Returns ``(first non-finite step, first step outside)``, each -1 for none.
     """
-    nt, ne = E.shape
+    nt = E.shape[0]
     nx = phi.shape[0]
-    diag = np.zeros(nx)
-    off = np.zeros(nx)
-    for i in range(nx):
-        diag[i] = phi[i, i]
-        off[i] = phi[i, partner[i]] if partner[i] != i else 0.0
-    g = np.vstack((ga, gb))
+    diag, off, g = _modal_parts(phi, partner, ga, gb)
     groups = cuts.size - 1
     for c in nb.prange(groups):
         if cuts[c + 1] > cuts[c]:
             _sweep(diag, off, partner, cuts[c], cuts[c + 1], g, E, x0, z_out)
-        for k in range(c * nt // groups, (c + 1) * nt // groups):  # the inputs' columns
-            for j in range(ne):
-                z_out[k, nx + j] = E[k, j]
-            for j in range(nx + ne, z_out.shape[1]):
-                z_out[k, j] = 0.0
-    bad = -1
-    for i in range(nx):
-        if not np.isfinite(z_out[nt - 1, i]):
-            for k in range(nt):
-                for j in range(nx):
-                    if bad < 0 and not np.isfinite(z_out[k, j]):
-                        bad = k
-    if rows.shape[0] == 0:
-        return bad, -1
-    ends = np.zeros(groups + 1, np.int64)
-    for c in range(groups + 1):
-        ends[c] = c * nt // groups
+        _inputs_into(z_out, E, nx, c * nt // groups, (c + 1) * nt // groups)
+    bad = _first_non_finite(z_out, nx)
     found = np.full(groups, -1, np.int64)
     for c in nb.prange(groups):
-        found[c] = _first_outside(z_out, rows, lo, hi, ends[c], ends[c + 1])
+        found[c] = _first_outside(z_out, rows, lo, hi, c * nt // groups,
+                                  (c + 1) * nt // groups)
     for c in range(groups):
         if found[c] >= 0:
             return bad, found[c]

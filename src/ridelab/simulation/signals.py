@@ -17,14 +17,14 @@ import numpy as np
 
 from ..linear import unknown_name
 
-__all__ = ["Signals"]
+__all__ = ["STAT_BLOCK", "Signals", "block_statistics"]
 
 _CHUNK_BYTES = 4 * 2**20 - 4096  # below numpy's 4 MiB threshold for huge-page advice
-_STAT_BLOCK = 256  # steps per product when streaming peaks and RMS (in cache)
+STAT_BLOCK = 256  # steps per product when streaming peaks and RMS (in cache)
 
 
 @nb.njit(cache=True, fastmath={"reassoc", "contract"})
-def _block_statistics(Yt, n, peak, sumsq):  # pragma: no cover - compiled
+def block_statistics(Yt, n, peak, sumsq):  # pragma: no cover - compiled
     """Fold the first n rows of ``Yt`` (steps x signals) into the running peak |y| and sum
     of y^2 of each signal (a NaN peak stays NaN: the run failed)."""
     for k in range(n):
@@ -41,19 +41,19 @@ def _peak_and_sum_of_squares(Wt, Z, groups, peak, sumsq):  # pragma: no cover - 
     block of steps at a time (one small product each, never the whole signals), on
     ``groups`` threads."""
     nt, m = Z.shape[0], Wt.shape[1]
-    blocks = (nt + _STAT_BLOCK - 1) // _STAT_BLOCK
+    blocks = (nt + STAT_BLOCK - 1) // STAT_BLOCK
     part_peak = np.zeros((groups, m))
     part_sum = np.zeros((groups, m))
     for g in nb.prange(groups):
-        Yt = np.empty((_STAT_BLOCK, m))
+        Yt = np.empty((STAT_BLOCK, m))
         for b in range(g * blocks // groups, (g + 1) * blocks // groups):
-            k0 = b * _STAT_BLOCK
-            n = min(_STAT_BLOCK, nt - k0)
-            if n == _STAT_BLOCK:
+            k0 = b * STAT_BLOCK
+            n = min(STAT_BLOCK, nt - k0)
+            if n == STAT_BLOCK:
                 np.dot(Z[k0: k0 + n], Wt, Yt)
-                _block_statistics(Yt, n, part_peak[g], part_sum[g])
+                block_statistics(Yt, n, part_peak[g], part_sum[g])
             else:
-                _block_statistics(np.dot(Z[k0: k0 + n], Wt), n, part_peak[g], part_sum[g])
+                block_statistics(np.dot(Z[k0: k0 + n], Wt), n, part_peak[g], part_sum[g])
     for g in range(groups):
         for i in range(m):
             a = part_peak[g, i]
@@ -158,7 +158,7 @@ class Signals(MutableMapping[str, np.ndarray]):
             Z = self._history
             Wt = np.ascontiguousarray(np.array([self._rows[n] for n in streamed]).T)
             p, ss = np.zeros(len(streamed)), np.zeros(len(streamed))
-            groups = max(1, min(nb.get_num_threads(), Z.shape[0] // (4 * _STAT_BLOCK)))
+            groups = max(1, min(nb.get_num_threads(), Z.shape[0] // (4 * STAT_BLOCK)))
             with np.errstate(invalid="ignore", over="ignore"):
                 _peak_and_sum_of_squares(Wt, Z, groups, p, ss)
             for i, n in enumerate(streamed):
