@@ -32,7 +32,7 @@ from scipy.linalg import expm
 
 from ..errors import InputError
 from ..linear import LinearModel
-from ..network import Network
+from ..network import Assembly, Network
 from .loads import FIELD_KEYS, ChassisGeometry
 
 if TYPE_CHECKING:
@@ -205,43 +205,80 @@ def single_track_matrices(geom: ChassisGeometry, speed: float) -> tuple[np.ndarr
         for a speed that is not positive, or a missing cornering stiffness or yaw inertia.
     """
     v = check_speed(speed)
+    net = Network()
+    add_road_plane(net, geom, v)
+    asm = net.assemble()
+    return velocity_model(asm, ("lat.y", "yaw"), road_plane_rows(geom, v, asm))
+
+
+def add_road_plane(net: Network, geom: ChassisGeometry, speed: float, *,
+                   steer: str | None = None, trail: float = 0.0) -> None:
+    """Add the single-track car to a network: coordinates ``lat.y`` (lateral displacement of
+    the CG) and ``yaw``, axle points, one tyre per axle, the moving frame.
+
+    Each tyre's side force is its cornering stiffness times its slip angle, the axle's lateral
+    velocity over v: a damper ``C / v`` from the axle to the road. The front wheel is steered
+    by the input ``steer.delta`` (a load ``C_f delta``), or with ``steer`` by that coordinate of
+    the network, the tyre's moment ``-trail F_yf`` acting back on it. The frame moves at v:
+    the lateral equation carries ``m v r``.
+    """
     if geom.yaw_inertia is None:
         raise InputError("the yaw inertia [kg m^2] is missing; the single-track model needs it",
                          where=FIELD_KEYS["yaw_inertia"])
     c_f, c_r = axle_cornering_stiffness(geom)
     a, b = cg_to_axles(geom)
-    m = geom.total_mass
-    # the car as a network in the road plane: lateral displacement and yaw of the CG; each
-    # tyre a damper C / v from its axle to the road (its slip angle is the axle's lateral
-    # velocity over v), the steered front wheel a load C_f delta; the frame moves at v
-    net = Network()
-    net.coordinate("lat.y", m)
+    net.coordinate("lat.y", geom.total_mass)
     net.coordinate("yaw", geom.yaw_inertia, kind="rotation")
     net.point("axle.front", {"lat.y": 1.0, "yaw": a})
     net.point("axle.rear", {"lat.y": 1.0, "yaw": -b})
     net.point("road", {})
-    net.damper("tire.front", "axle.front", "road", c_f / v)
-    net.damper("tire.rear", "axle.rear", "road", c_r / v)
-    net.rate_coupling("lat.y", "yaw", m * v)
-    net.load("steer.delta", {"lat.y": c_f, "yaw": a * c_f})
-    asm = net.assemble()
+    if steer is None:
+        net.damper("tire.front", "axle.front", "road", c_f / speed)
+        net.load("steer.delta", {"lat.y": c_f, "yaw": a * c_f})
+    else:
+        net.steered_tire("tire.front", "axle.front", "road", steer, c_f, speed, trail)
+    net.damper("tire.rear", "axle.rear", "road", c_r / speed)
+    net.rate_coupling("lat.y", "yaw", geom.total_mass * speed)
+
+
+Rows = tuple[np.ndarray, np.ndarray]
+
+
+def road_plane_rows(geom: ChassisGeometry, speed: float, asm: Assembly) -> dict[str, Rows]:
+    """Output rows of :data:`OUTPUTS` on an assembled network with `add_road_plane`."""
     rate, lat_v = asm.coordinate_rows("yaw", 1), asm.coordinate_rows("lat.y", 1)
-    rows = {
+    front = asm.element_force("tire.front")
+    if "steer.delta" in asm.inputs:  # the steered wheel's share of the front force
+        front = _combine((front, 1.0),
+                         (asm.input_row("steer.delta"), axle_cornering_stiffness(geom)[0]))
+    return {
         "yaw_rate": rate,
-        "lat.a": _combine((asm.coordinate_rows("lat.y", 2), 1.0), (rate, v)),  # v_y' + v r
+        "lat.a": _combine((asm.coordinate_rows("lat.y", 2), 1.0), (rate, speed)),  # v_y' + v r
         "lat.v": lat_v,
-        "sideslip": _combine((lat_v, 1.0 / v)),
-        "tire.front.side_force": _combine((asm.element_force("tire.front"), 1.0),
-                                          (asm.input_row("steer.delta"), c_f)),
+        "sideslip": _combine((lat_v, 1.0 / speed)),
+        "tire.front.side_force": front,
         "tire.rear.side_force": asm.element_force("tire.rear"),
     }
-    # no stiffness: displacement and heading never feed back, the rates are the states
-    n = len(asm.coordinates)
-    C = np.array([rows[o][0] for o in OUTPUTS])
-    if np.any(asm.A[n:, :n]) or np.any(C[:, :n]):
-        raise AssertionError("the single-track network depends on its displacements")
-    return (asm.A[n:, n:], asm.B[n:], np.ascontiguousarray(C[:, n:]),
-            np.array([rows[o][1] for o in OUTPUTS]))
+
+
+def velocity_model(asm: Assembly, free: tuple[str, ...], rows: Mapping[str, Rows]
+                   ) -> tuple[np.ndarray, ...]:
+    """``(A, B, C, D)`` without the displacement states of the coordinates ``free``, which
+    nothing depends on (no stiffness: heading and lateral position never feed back); the
+    outputs are ``rows`` in order.
+
+    Raises
+    ------
+    AssertionError
+        a dropped state does feed back (a modelling error, not an input error).
+    """
+    drop = [asm.coordinates.index(c) for c in free]
+    keep = [i for i in range(asm.n_states) if i not in drop]
+    C = np.array([r[0] for r in rows.values()])
+    if np.any(asm.A[:, drop]) or np.any(C[:, drop]):
+        raise AssertionError(f"the network depends on the displacements of {free}")
+    return (asm.A[np.ix_(keep, keep)], asm.B[keep], np.ascontiguousarray(C[:, keep]),
+            np.array([r[1] for r in rows.values()]))
 
 
 def _combine(*terms: tuple[tuple[np.ndarray, np.ndarray], float]

@@ -36,20 +36,21 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InputError
+from ..network import Assembly, Network
 from ..units import G
 from .loads import ChassisGeometry
 from .single_track import (
-    OUTPUTS as SINGLE_TRACK_OUTPUTS,
-)
-from .single_track import (
     UNITS,
+    Rows,
     TimeResponse,
+    add_road_plane,
     axle_cornering_stiffness,
     check_speed,
     check_time,
     input_history,
+    road_plane_rows,
     simulate_linear,
-    single_track_matrices,
+    velocity_model,
 )
 
 __all__ = [
@@ -384,49 +385,64 @@ class SteeringMechanism:
 _MECHANISM_OUTPUTS = ("steer.delta", "steer.rate", "steer.moment", "tire.front.side_force")
 
 
+def _mechanism_network(mech: SteeringMechanism) -> Network:
+    """The steering angle as a coordinate of inertia ``J``, driven by the driver's force
+    through the lever ``(1 + k) R``: ``J delta'' = (1 + k) R F`` (plus any side force's
+    moment)."""
+    net = Network()
+    net.coordinate("steer.delta", mech.inertia, kind="rotation")
+    net.load("driver.force", {"steer.delta": mech.driver_lever})
+    return net
+
+
+def _mechanism_rows(asm: Assembly, mech: SteeringMechanism) -> dict[str, Rows]:
+    """``steer.delta``, ``steer.rate`` and ``steer.moment`` = ``J delta''`` (eq. 11's M_tot)."""
+    moment = asm.coordinate_rows("steer.delta", 2)
+    return {"steer.delta": asm.coordinate_rows("steer.delta", 0),
+            "steer.rate": asm.coordinate_rows("steer.delta", 1),
+            "steer.moment": (mech.inertia * moment[0], mech.inertia * moment[1])}
+
+
+def _scaled(rows: Rows, factor: float) -> Rows:
+    return factor * rows[0], factor * rows[1]
+
+
 def _mechanism_free(mech: SteeringMechanism) -> tuple[np.ndarray, ...]:
     """No side force: ``J delta'' = (1 + k) R F``."""
-    A = np.array([[0.0, 1.0], [0.0, 0.0]])
-    B = np.array([[0.0], [mech.driver_lever / mech.inertia]])
-    C = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0], [0.0, 0.0]])
-    D = np.array([[0.0], [0.0], [mech.driver_lever], [0.0]])
-    return A, B, C, D, _MECHANISM_OUTPUTS
+    asm = _mechanism_network(mech).assemble()
+    rows = _mechanism_rows(asm, mech)
+    rows["tire.front.side_force"] = _scaled(rows["steer.delta"], 0.0)
+    return (*velocity_model(asm, (), rows), _MECHANISM_OUTPUTS)
 
 
 def _mechanism_load(mech: SteeringMechanism, geom: ChassisGeometry,
                     speed: float) -> tuple[np.ndarray, ...]:
-    """Quasi-steady side force ``F_side = W_f a_y / g`` with ``a_y = v^2 delta / (l + K v^2)``."""
+    """Quasi-steady side force ``F_side = W_f a_y / g`` with ``a_y = v^2 delta / (l + K v^2)``:
+    its moment ``n F_side`` is a spring on ``delta``."""
     v = check_speed(speed, allow_zero=True)
     factor = _path_factor(geom.wheelbase, understeer_gradient(geom), v)
     lateral = v**2 / factor  # a_y per radian of wheel angle
     side = geom.static_axle_loads[0] / G * lateral  # front side force per radian
-    A = np.array([[0.0, 1.0], [-mech.trail * side / mech.inertia, 0.0]])
-    B = np.array([[0.0], [mech.driver_lever / mech.inertia]])
-    C = np.array([[1.0, 0.0], [0.0, 1.0], [-mech.trail * side, 0.0], [side, 0.0],
-                  [lateral, 0.0], [v / factor, 0.0]])
-    D = np.array([[0.0], [0.0], [mech.driver_lever], [0.0], [0.0], [0.0]])
-    return A, B, C, D, (*_MECHANISM_OUTPUTS, "lat.a", "yaw_rate")
+    net = _mechanism_network(mech)
+    net.coordinate_stiffness("steer.delta", mech.trail * side)
+    asm = net.assemble()
+    rows = _mechanism_rows(asm, mech)
+    angle = rows["steer.delta"]
+    rows.update({"tire.front.side_force": _scaled(angle, side),
+                 "lat.a": _scaled(angle, lateral), "yaw_rate": _scaled(angle, v / factor)})
+    return (*velocity_model(asm, (), rows), tuple(rows))
 
 
 def _mechanism_single_track(mech: SteeringMechanism, geom: ChassisGeometry,
                             speed: float) -> tuple[np.ndarray, ...]:
-    """States ``delta, delta', v_y, r``; ``F_side`` the single-track front axle force."""
-    a_st, b_st, c_st, d_st = single_track_matrices(geom, speed)
-    row = SINGLE_TRACK_OUTPUTS.index("tire.front.side_force")
-    side_x, side_delta = c_st[row], d_st[row, 0]  # F_yf = side_x @ (v_y, r) + side_delta delta
-    J, n = mech.inertia, mech.trail
-    A = np.zeros((4, 4))
-    A[0, 1] = 1.0
-    A[1, 0], A[1, 2:] = -n * side_delta / J, -n * side_x / J
-    A[2:, 0], A[2:, 2:] = b_st[:, 0], a_st
-    B = np.array([[0.0], [mech.driver_lever / J], [0.0], [0.0]])
-    own = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0],
-                    [-n * side_delta, 0.0, *(-n * side_x)]])
-    track = np.hstack([d_st, np.zeros((len(SINGLE_TRACK_OUTPUTS), 1)), c_st])
-    C = np.vstack([own, track])
-    D = np.zeros((C.shape[0], 1))
-    D[2, 0] = mech.driver_lever
-    return A, B, C, D, (*_MECHANISM_OUTPUTS[:3], *SINGLE_TRACK_OUTPUTS)
+    """States ``delta, delta', v_y, r``: the mechanism steering the single-track car's front
+    tyre, whose side force's moment acts back through the trail."""
+    v = check_speed(speed)
+    net = _mechanism_network(mech)
+    add_road_plane(net, geom, v, steer="steer.delta", trail=mech.trail)
+    asm = net.assemble()
+    rows = {**_mechanism_rows(asm, mech), **road_plane_rows(geom, v, asm)}
+    return (*velocity_model(asm, ("lat.y", "yaw"), rows), tuple(rows))
 
 
 def _mechanism_system(mech: SteeringMechanism, side_force: str, geom: ChassisGeometry | None,

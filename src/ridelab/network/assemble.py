@@ -110,10 +110,12 @@ class _RowBuilder:
                 dx, dw = dx - ex, dw - ew
             cx -= e.stiffness * dx
             cw -= e.stiffness * dw
-        if e.kind in ("damper", "tire", "velocity_actuator"):
+        if e.kind in ("damper", "tire", "velocity_actuator", "steered_tire"):
             vx, vw = self._relative(e.a, e.b, "velocity")
             cx -= e.damping * vx
             cw -= e.damping * vw
+        if e.kind == "steered_tire":  # the steer angle's share of the slip
+            cx[self.index[e.steer]] += e.stiffness
         if e.kind == "force_actuator":
             cw[self.input_index[e.input]] = 1.0
         return cx, cw
@@ -136,6 +138,8 @@ class _RowBuilder:
         j = self.jacobian(e.a) - self.jacobian(e.b)
         if e.kind == "anti_roll_bar":
             j -= self.jacobian(e.pair[0]) - self.jacobian(e.pair[1])
+        if e.kind == "steered_tire":  # the self-aligning moment on the steer angle
+            j[self.index[e.steer]] -= e.arm
         return j
 
     def static_map(self) -> np.ndarray:

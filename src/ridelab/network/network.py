@@ -37,7 +37,7 @@ __all__ = ["Assembly", "Element", "Network"]
 
 CoordinateKind = Literal["translation", "rotation"]
 ElementKind = Literal["spring", "damper", "force_actuator", "velocity_actuator", "tire",
-                      "anti_roll_bar"]
+                      "anti_roll_bar", "steered_tire"]
 
 
 @dataclass(frozen=True)
@@ -77,6 +77,11 @@ class Element:
         the input that drives it (actuators).
     pair : tuple of str
         for an anti-roll bar, the second pair of points ``(a2, b2)``.
+    steer : str or None
+        for a steered tyre, the steer-angle coordinate; ``stiffness`` is then the cornering
+        stiffness [N/rad] on that angle.
+    arm : float
+        for a steered tyre, the trail [m]: its force's moment ``-arm f`` on the steer angle.
     """
 
     name: str
@@ -87,6 +92,8 @@ class Element:
     damping: float = 0.0
     input: str | None = None
     pair: tuple[str, str] | None = None
+    steer: str | None = None
+    arm: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -184,6 +191,23 @@ class Network:
                              where="network")
         self._element(Element(name, "tire", wheel, ground, stiffness=stiffness,
                               damping=damping))
+
+    def steered_tire(self, name: str, axle: str, ground: str, steer: str, cornering: float,
+                     speed: float, trail: float = 0.0) -> None:
+        """A tyre in the road plane whose wheel is steered by a coordinate.
+
+        Its side force on the axle point is ``f = C (delta - (z_a' - z_b') / v)``: cornering
+        stiffness C [N/rad] times the slip angle, the steer angle ``delta`` (coordinate
+        ``steer`` [rad]) less the axle's lateral velocity over the forward speed v [m/s]; its
+        moment about the steering axis, ``-trail f`` [N m], acts back on ``delta``. Not
+        reciprocal: the angle drives the force, the force's moment the angle.
+        """
+        self._require_coords(steer)
+        if not (speed > 0.0 and cornering >= 0.0 and trail >= 0.0):
+            raise InputError(f"steered tyre {name!r} needs a speed > 0 and a cornering "
+                             "stiffness and trail >= 0", where="network")
+        self._element(Element(name, "steered_tire", axle, ground, stiffness=cornering,
+                              damping=cornering / speed, steer=steer, arm=trail))
 
     def force_actuator(self, name: str, a: str, b: str) -> str:
         """High-bandwidth actuator in parallel: force ``<name>.force`` [N] up on ``a``."""
