@@ -54,3 +54,15 @@ def test_corner_filters_on_the_whole_car_are_refused_when_unstable(car):
     ctrl = parse_controller("lqr:layout=corners-lqg", car)
     with pytest.raises(ridelab.ComputationError, match="unstable"):
         closed_loop(car.linear_model(), ctrl)
+
+
+def test_spec_options_reach_every_corner_design(car):
+    base = parse_controller("lqr:layout=corners", car)
+    heavier = parse_controller("lqr:layout=corners,tire.defl=1e7", car)  # a quarter-car output
+    assert not np.allclose(base.D, heavier.D)  # the weight changed each corner's gain
+    same = parse_controller("lqr:layout=corners,tire.defl=1e7", car)
+    np.testing.assert_allclose(same.D, heavier.D, rtol=0, atol=0)
+    lqg = [parse_controller(f"lqr:layout=corners-lqg,road={r}", car) for r in (1e-3, 1e-1)]
+    assert not np.allclose(lqg[0].A, lqg[1].A)  # the estimator's road intensity is used
+    with pytest.raises(ridelab.InputError, match=r"seat\.fl\.a"):
+        parse_controller("lqr:layout=corners,seat.fl.a=1", car)  # not a quarter-car output

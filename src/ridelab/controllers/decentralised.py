@@ -21,7 +21,7 @@ from ..errors import InputError
 from ..params.vehicle import parse_vehicle
 from ..units import G
 from .base import DEFAULT_SAMPLE_TIME, LinearController
-from .lqr import default_weights, design_lqr
+from .lqr import DEFAULT_ROAD_INTENSITY, default_weights, design_lqr
 
 __all__ = ["design_decentralised_lqr", "quarter_car_of_corner"]
 
@@ -64,6 +64,8 @@ def _rename(name: str, corner: str) -> str:
 
 def design_decentralised_lqr(car: Any, *, weights: Mapping[str, float] | None = None,
                              force_weight: float = 1e-8, feedback: str = "state",
+                             sensors: tuple[str, ...] | None = None,
+                             road_intensity: float = DEFAULT_ROAD_INTENSITY,
                              sample_time: float | None = DEFAULT_SAMPLE_TIME,
                              name: str = "lqr-corners") -> LinearController:
     """LQG per corner, from each corner's own sensors, assembled into one controller.
@@ -73,8 +75,8 @@ def design_decentralised_lqr(car: Any, *, weights: Mapping[str, float] | None = 
     car : Vehicle
         a half or full car with an actuator at every corner.
     weights : mapping, optional
-        quarter-car output weights (``body.a``, ``susp.travel``, ``tire.defl``, ...); default
-        the quarter car's `default_weights`.
+        quarter-car output weights (``body.a``, ``susp.travel``, ``tire.defl``, ...), over
+        the quarter car's `default_weights` (a weight of 0 drops that output).
     force_weight : float
         weight of each command [1/N^2].
     feedback : {"state", "lqg"}
@@ -85,6 +87,11 @@ def design_decentralised_lqr(car: Any, *, weights: Mapping[str, float] | None = 
         accelerations that the whole car's pitch and roll also drive; on the sedan their slow
         drift mode goes unstable (the closed-loop check refuses it), so ``state`` is the
         default.
+    sensors : tuple of str, optional
+        with ``lqg``, the quarter-car outputs each corner measures (default ``body.a``,
+        ``wheel.a``, ``susp.travel``).
+    road_intensity : float
+        with ``lqg``, the estimator's road-velocity intensity [m^2/s].
     """
     corners = [c.name for c in car.params.corners]
     if len(corners) < 2:
@@ -92,10 +99,13 @@ def design_decentralised_lqr(car: Any, *, weights: Mapping[str, float] | None = 
     parts = []
     for corner in corners:
         q = quarter_car_of_corner(car, corner).linear_model()
-        w = dict(default_weights(q) if weights is None else weights)
-        sensors = ("body.a", "wheel.a", "susp.travel") if feedback == "lqg" else None
-        d = design_lqr(q, weights=w, force_weight=force_weight, sensors=sensors,
-                       sample_time=sample_time)
+        for key in weights or {}:
+            q.output_index(key)  # a weight names a quarter-car output
+        w = {k: v for k, v in {**default_weights(q), **(weights or {})}.items() if v > 0.0}
+        measured = (sensors or ("body.a", "wheel.a", "susp.travel")) if feedback == "lqg" \
+            else None
+        d = design_lqr(q, weights=w, force_weight=force_weight, sensors=measured,
+                       road_intensity=road_intensity, sample_time=sample_time)
         parts.append((corner, d.controller))
     meas = tuple(_rename(m, c) for c, k in parts for m in k.measurements)
     cmds = tuple(_rename(u, c) for c, k in parts for u in k.commands)

@@ -27,6 +27,7 @@ Built-in families and their options (defaults in brackets):
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -301,6 +302,14 @@ def _build_passive(model: LinearModel, options: Mapping[str, Any]) -> LinearCont
     return passive()
 
 
+@functools.lru_cache(maxsize=1)
+def _quarter_outputs() -> tuple[str, ...]:
+    """The outputs of a quarter car: what the weights of ``layout=corners`` name."""
+    from ..vehicle import preset
+
+    return preset("mathworks-quarter").linear_model().outputs
+
+
 def _build_lqr(target: Any, options: Mapping[str, Any]) -> LinearController:
     if options["layout"] in ("corners", "corners-lqg"):
         if not hasattr(target, "linear_model"):
@@ -309,11 +318,17 @@ def _build_lqr(target: Any, options: Mapping[str, Any]) -> LinearController:
         from .decentralised import design_decentralised_lqr
 
         feedback = "lqg" if options["layout"] == "corners-lqg" else "state"
-        return design_decentralised_lqr(target, force_weight=options["force"],
-                                        feedback=feedback, sample_time=options["sample_time"])
+        text = options["sensors"]
+        return design_decentralised_lqr(
+            target, weights={k: v for k, v in options.items() if k not in _LQR_OPTIONS},
+            force_weight=options["force"], feedback=feedback,
+            sensors=None if text == "study" else tuple(text.split("+")),
+            road_intensity=options["road"], sample_time=options["sample_time"])
     model = target.linear_model() if hasattr(target, "linear_model") else target
-    weights = default_weights(model)
-    weights |= {key: value for key, value in options.items() if key in model.outputs}
+    given = {key: value for key, value in options.items() if key not in _LQR_OPTIONS}
+    for key in given:
+        model.output_index(key)  # a quarter-car name that this model does not have
+    weights = default_weights(model) | given
     weights = {key: value for key, value in weights.items() if value > 0.0}
     sensors = None
     if options["feedback"] == "lqg":
@@ -334,21 +349,24 @@ def _build_hinf(model: LinearModel, options: Mapping[str, Any]) -> LinearControl
 _SAMPLE_TIME = Option(DEFAULT_SAMPLE_TIME, _positive, "controller sample time [s]")
 
 register_family(Family("passive", _build_passive, summary="no control: the actuators stay idle"))
+_LQR_OPTIONS = {
+    "feedback": Option("lqg", str, "lqg (Kalman filter from the sensors) or state",
+                       ("lqg", "state")),
+    "sensors": Option("study", str, "study, or model outputs joined by '+'"),
+    "force": Option(1e-8, _positive, "weight of each actuator command [1/N^2]"),
+    "road": Option(DEFAULT_ROAD_INTENSITY, _positive,
+                   "road-velocity intensity of the estimator [m^2/s]"),
+    "layout": Option("central", str, "central (one design for the whole car), corners "
+                     "(decentralised: a quarter-car LQR per corner on its own body and wheel "
+                     "motion) or corners-lqg (per corner from its own sensors); output weights "
+                     "and sensors then name the quarter car's outputs",
+                     ("central", "corners", "corners-lqg")),
+    "sample_time": _SAMPLE_TIME}
 register_family(Family(
-    "lqr", _build_lqr,
-    {"feedback": Option("lqg", str, "lqg (Kalman filter from the sensors) or state",
-                        ("lqg", "state")),
-     "sensors": Option("study", str, "study, or model outputs joined by '+'"),
-     "force": Option(1e-8, _positive, "weight of each actuator command [1/N^2]"),
-     "road": Option(DEFAULT_ROAD_INTENSITY, _positive,
-                    "road-velocity intensity of the estimator [m^2/s]"),
-     "layout": Option("central", str, "central (one design for the whole car), corners "
-                      "(decentralised: a quarter-car LQR per corner on its own body and wheel "
-                      "motion) or corners-lqg (per corner from its own sensors)",
-                      ("central", "corners", "corners-lqg")),
-     "sample_time": _SAMPLE_TIME},
+    "lqr", _build_lqr, _LQR_OPTIONS,
     "linear-quadratic regulator on weighted outputs (LQG from the study's sensors)",
-    extra_keys=lambda model: model.outputs, extra_parse=_weight, wants_vehicle=True))
+    extra_keys=lambda model: (*model.outputs, *_quarter_outputs()), extra_parse=_weight,
+    wants_vehicle=True))
 register_family(Family(
     "hinf", _build_hinf,
     {"beta": Option(0.5, _fraction, "comfort (0.01) to handling (0.99) trade-off [-]"),
