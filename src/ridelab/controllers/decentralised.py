@@ -82,11 +82,12 @@ def design_decentralised_lqr(car: Any, *, weights: Mapping[str, float] | None = 
     feedback : {"state", "lqg"}
         ``state``: each corner feeds back its own body and wheel displacement and velocity
         (``body.z.<c>``, ``body.v.<c>``, ``wheel.<c>.z``, ``wheel.<c>.v``, relative to the road
-        through ``tire.<c>.defl``); ``lqg``: a Kalman filter per corner from its accelerometers
-        and travel transducer. The corner filters assume a quarter car and integrate
-        accelerations that the whole car's pitch and roll also drive; on the sedan their slow
-        drift mode goes unstable (the closed-loop check refuses it), so ``state`` is the
-        default.
+        through ``tire.<c>.defl``); ``lqg``: a Kalman filter per corner from its sensors.
+        Each corner's filter and regulator assume a quarter car; on the sedan the four corner
+        controllers together have a slow real mode (0.6 to 1.4 1/s for every sensor set and
+        road intensity tried) that lives in the controllers' own states, the four corners in
+        phase, and the whole car does not stabilise it: the closed-loop check refuses it, and
+        ``state`` is the default.
     sensors : tuple of str, optional
         with ``lqg``, the quarter-car outputs each corner measures (default ``body.a``,
         ``wheel.a``, ``susp.travel``).
