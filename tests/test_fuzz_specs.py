@@ -83,3 +83,17 @@ def test_controller_specs_design_or_explain(spec):
     ctrl, message = _attempt(parse_controller, spec, car,
                              errors=(ridelab.InputError, ridelab.ComputationError))
     assert message or ctrl is not None
+
+
+@settings(max_examples=300, suppress_health_check=[HealthCheck.too_slow])
+@given(st.text(string.ascii_letters + string.digits + ".,:-+e ", max_size=24))
+def test_sweep_values_parse_or_name_the_rule(text):
+    from ridelab.sweep import parse_values
+
+    values, message = _attempt(parse_values, text)
+    if message is None:
+        assert values  # never an empty list
+        assert all(isinstance(v, float) and np.isfinite(v) for v in values) or \
+            all(isinstance(v, str) and v for v in values)
+    else:
+        assert "\n" not in message
