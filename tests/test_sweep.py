@@ -112,16 +112,20 @@ def test_a_linear_controller_is_designed_for_every_design():
 
 
 def test_cli_sweep_json_files_and_bad_input(tmp_path, capsys):
-    csv, png = tmp_path / "s.csv", tmp_path / "s.png"
+    csv, png, html = tmp_path / "s.csv", tmp_path / "s.png", tmp_path / "s.html"
     code = main(["sweep", "mathworks-quarter", "--set", "suspension.damping=500:2500:5",
                  "--objectives", "body.a,tire.load", "--out", str(csv), "--plot", str(png),
-                 "--json"])
+                 "--report", str(html), "--json"])
     assert code == 0
     data = json.loads(capsys.readouterr().out)
     assert set(data) >= {"parameters", "objectives", "designs", "best", "pareto", "files"}
     assert len(data["designs"]) == 5
     assert csv.read_text().splitlines()[0] == "suspension.damping,body.a,tire.load,pareto,error"
     assert png.stat().st_size > 1000
+    page = html.read_text()
+    assert "Pareto front" in page
+    assert "data:image/png;base64" in page  # self-contained: figures inline, no scripts
+    assert "<script" not in page
     for args, needle in (
         (["--set", "suspension.damping"], "KEY=VALUES"),
         (["--set", "suspension.dampin=1,2"], "dampin"),

@@ -62,6 +62,7 @@ def sweep_cmd(
     out: Annotated[Path | None, typer.Option(help="Write the designs to this CSV.")] = None,
     plot: Annotated[Path | None, typer.Option(help="Draw the first two objectives and the "
                                               "Pareto front (PNG/SVG/PDF).")] = None,
+    report: Annotated[Path | None, typer.Option(help="Write an HTML report here.")] = None,
     json: JsonOpt = False,
     quiet: QuietOpt = False,
 ) -> None:
@@ -78,6 +79,8 @@ def sweep_cmd(
         files.append(str(res.to_csv(out)))
     if plot is not None:
         files.append(str(res.plot(plot)))
+    if report is not None:
+        files.append(str(res.report(report)))
     if res.metadata["failed"]:
         typer.echo(f"ridelab: warning: {res.metadata['failed']} of {len(res.designs)} designs "
                    "failed (see their error)", err=True)

@@ -18,7 +18,7 @@ from ..vehicle import Vehicle
 from .grid import design_grid
 from .pareto import pareto_front
 
-__all__ = ["SweepResult", "sweep_rms"]
+__all__ = ["SweepResult", "sweep_report", "sweep_rms"]
 
 
 @dataclass(frozen=True)
@@ -89,6 +89,10 @@ class SweepResult:
             self.to_pandas().to_csv(tmp, index=False, float_format="%.9g")
         return Path(path)
 
+    def report(self, path: str | os.PathLike[str]) -> Path:
+        """Write a self-contained HTML report (`sweep_report`)."""
+        return sweep_report(self, path)
+
     def plot(self, path: str | os.PathLike[str] | None = None, *,
              x: str | None = None, y: str | None = None):
         """Two objectives against each other, the Pareto front drawn through its designs;
@@ -97,6 +101,30 @@ class SweepResult:
 
         return plot_trade_off(self, x or self.objectives[0],
                               y or self.objectives[min(1, len(self.objectives) - 1)], path)
+
+
+def sweep_report(result: SweepResult, path: str | os.PathLike[str]) -> Path:
+    """A self-contained HTML report of a sweep: the Pareto front, every pair of objectives
+    drawn against each other, and every design."""
+    from ..reports.figures import plot_trade_off
+    from ..reports.html import Report
+
+    meta = result.metadata
+    units = meta.get("units", {})
+    objectives = ", ".join(f"{o} [{units.get(o, '-')}]" for o in result.objectives)
+    r = Report(f"{meta.get('vehicle', '')}: sweep of {', '.join(result.parameters)}")
+    r.text(f"{meta.get('designs', 0)} designs on {meta.get('road', '')} at "
+           f"{meta.get('speed', 0):g} m/s, controller {meta.get('controller', '')}; "
+           f"{meta.get('failed', 0)} failed. Objectives (RMS, minimised): {objectives}.")
+    keys = (*result.parameters, *result.objectives)
+    r.heading("Pareto front")
+    r.table([{k: d[k] for k in keys} for d in result.front()])
+    for i, x in enumerate(result.objectives):
+        for y in result.objectives[i + 1:]:
+            r.figure(plot_trade_off(result, x, y), caption=f"{y} against {x}")
+    r.heading("Every design")
+    r.table(list(result.designs))
+    return r.write(path)
 
 
 def _objectives(names: Sequence[str], outputs: Sequence[str]) -> dict[str, str]:
