@@ -217,7 +217,7 @@ def batch_figures() -> dict:
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true")
-    parser.add_argument("--repeat", type=int, default=7)
+    parser.add_argument("--repeat", type=int, default=15)
     args = parser.parse_args(argv)
     figures, _ = speed_figures(args.repeat)
     figures["nonlinear_accuracy"] = accuracy_figures()

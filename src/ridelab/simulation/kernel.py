@@ -41,7 +41,7 @@ def forcing_block(E, k, g, pairs, forcing):  # pragma: no cover - compiled
     np.dot(pairs, g, forcing)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _store(row, x, e, h):  # pragma: no cover - compiled
     """One step of the history: ``row = [x, e, h]``."""
     nx, ne = x.size, e.size
