@@ -62,17 +62,26 @@ def groups_of(partner: np.ndarray, threads: int) -> np.ndarray:
     return np.array([*cuts, nx], dtype=np.int64)
 
 
-@nb.njit(cache=True, fastmath={"reassoc", "contract"})
+@nb.njit(cache=True)
 def _first_outside(z_out, rows, lo, hi, k0, k1):  # pragma: no cover - compiled
-    """The first step in k0 .. k1 - 1 at which a row's value leaves its interval, or -1."""
-    for k in range(k0, k1):
-        z = z_out[k]
-        for i in range(rows.shape[0]):
-            v = 0.0
-            for j in range(z.size):
-                v += rows[i, j] * z[j]
-            if v < lo[i] or v > hi[i]:
-                return k
+    """The first step in k0 .. k1 - 1 at which a row's value leaves its interval, or -1;
+    the values of BLOCK steps at a time from one small product."""
+    n = rows.shape[0]
+    if n == 0:
+        return -1
+    rows_t = np.ascontiguousarray(rows.T)
+    values = np.empty((BLOCK, n))
+    for b in range(k0, k1, BLOCK):
+        m = min(BLOCK, k1 - b)
+        if m == BLOCK:
+            np.dot(z_out[b: b + m], rows_t, values)
+            block = values
+        else:
+            block = np.dot(z_out[b: b + m], rows_t)
+        for k in range(m):
+            for i in range(n):
+                if block[k, i] < lo[i] or block[k, i] > hi[i]:
+                    return b + k
     return -1
 
 
