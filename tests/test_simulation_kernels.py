@@ -208,3 +208,20 @@ def test_a_result_pickles_with_its_signals_on_demand():
     back = pickle.loads(pickle.dumps(res))
     for name in ("seat.a", "act.energy", "tire.total_load"):
         assert_allclose(back[name], res[name], rtol=0, atol=0)
+
+
+def test_histories_of_collected_results_are_reused_and_live_ones_never():
+    import gc
+
+    car = ridelab.preset("mathworks-quarter")
+    first = ridelab.simulate(car, road="bump", duration=1.0)
+    kept = first["body.a"].copy()
+    buf = first.signals._history
+    del first
+    gc.collect()
+    second = ridelab.simulate(car, road="bump", duration=1.0)
+    assert second.signals._history is buf  # the freed history came back
+    third = ridelab.simulate(car, road="bump", duration=1.0)
+    assert third.signals._history is not second.signals._history  # a live one never does
+    np.testing.assert_array_equal(second["body.a"], kept)  # and the reused one is rewritten
+    np.testing.assert_array_equal(third["body.a"], kept)

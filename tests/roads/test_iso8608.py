@@ -16,6 +16,7 @@ from ridelab.roads import (
     fit_road_psd,
     iso8608_psd,
     iso8608_variance,
+    parse_road,
 )
 
 from .helpers import central_difference, one_period
@@ -174,3 +175,21 @@ def test_bad_psd_arguments_are_input_errors():
         iso8608_variance("C", 1.0, 0.5)
     with pytest.raises(InputError, match="1/\\(2 dx\\)"):
         fit_road_psd(np.zeros(1000), 0.05, n_max=20.0)
+
+
+def test_profile_equals_scipy_spline_value_and_derivative():
+    road = parse_road("iso8608:D,seed=3,length=200,fade=5")
+    x = np.concatenate([np.linspace(-2.0, 12.0, 701), np.linspace(150.0, 650.0, 999)])  # wraps
+    z, dz = road.profile(x, track="right")
+    spline = road._spline("right")
+    wrapped = np.mod(np.maximum(x, 0.0), road.length)
+    taper, taper_slope = road._taper(x), road._taper_slope(x)
+    np.testing.assert_allclose(z, taper * spline(wrapped), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(dz, taper * spline(wrapped, 1) + taper_slope * spline(wrapped),
+                               rtol=0, atol=1e-13)
+    np.testing.assert_allclose(road.elevation(x, track="right"), z, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(road.slope(x, track="right"), dz, rtol=0, atol=0)
+    bump = parse_road("bump+iso8608:C,seed=1")  # a superposition adds its parts' profiles
+    zb, db = bump.profile(x)
+    np.testing.assert_allclose(zb, bump.elevation(x), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(db, bump.slope(x), rtol=0, atol=1e-13)

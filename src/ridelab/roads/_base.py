@@ -64,6 +64,11 @@ class Road(ABC):
             elevation at each position [m], same shape as `x`.
         """
 
+    def profile(self, x: npt.ArrayLike, *, track: Track = "left") -> tuple[FloatArray, FloatArray]:
+        """Elevation [m] and slope [-] together (a subclass may share the work between them).
+        """
+        return self.elevation(x, track=track), self.slope(x, track=track)
+
     @abstractmethod
     def slope(self, x: npt.ArrayLike, *, track: Track = "left") -> FloatArray:
         """Road slope dz/dx on one track [-], the exact derivative of `elevation`.
@@ -136,6 +141,10 @@ class Superposition(Road):
 
     def slope(self, x: npt.ArrayLike, *, track: Track = "left") -> FloatArray:
         return np.sum([part.slope(x, track=track) for part in self.parts], axis=0)
+
+    def profile(self, x: npt.ArrayLike, *, track: Track = "left") -> tuple[FloatArray, FloatArray]:
+        both = [part.profile(x, track=track) for part in self.parts]
+        return np.sum([z for z, _ in both], axis=0), np.sum([d for _, d in both], axis=0)
 
     @property
     def spec(self) -> str:

@@ -287,6 +287,15 @@ def _synthesize(road: Iso8608Road, n_samples: int) -> _Synthesis:
     return _Synthesis(x=x, left=z_left, right=z_right, band=band)
 
 
+def _spline_and_derivative(spline: CubicSpline, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """A cubic spline's value and first derivative at x (inside its breakpoints) from one
+    interval search, by Horner's rule on its coefficients (as `CubicSpline.__call__`)."""
+    i = np.clip(np.searchsorted(spline.x, x, side="right") - 1, 0, spline.c.shape[1] - 1)
+    t = x - spline.x[i]
+    c3, c2, c1, c0 = spline.c[:, i]
+    return ((c3 * t + c2) * t + c1) * t + c0, (3.0 * c3 * t + 2.0 * c2) * t + c1
+
+
 def _periodic_spline(x: FloatArray, z: FloatArray, period: float) -> CubicSpline:
     return CubicSpline(np.append(x, period), np.append(z, z[0]), bc_type="periodic")
 
@@ -364,10 +373,13 @@ class Iso8608Road(Road):
         return self._taper(x) * raw
 
     def slope(self, x: npt.ArrayLike, *, track: Track = "left") -> FloatArray:
+        return self.profile(x, track=track)[1]
+
+    def profile(self, x: npt.ArrayLike, *, track: Track = "left") -> tuple[FloatArray, FloatArray]:
         x = as_positions(x)
-        spline = self._spline(track)
-        wrapped = np.mod(x, self.length)
-        return self._taper(x) * spline(wrapped, 1) + self._taper_slope(x) * spline(wrapped)
+        value, derivative = _spline_and_derivative(self._spline(track), np.mod(x, self.length))
+        taper = self._taper(x)
+        return taper * value, taper * derivative + self._taper_slope(x) * value
 
     def _spline(self, track: Track) -> CubicSpline:
         return self._splines[0 if check_track(track) == "left" else 1]

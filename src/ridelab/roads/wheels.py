@@ -263,8 +263,9 @@ def wheel_inputs(road: Road, wheels: Sequence[WheelPosition | tuple[str, float, 
         raise InputError(f"start={start!r} must be finite [m]", where="wheel inputs")
     front = max(w.x for w in positions)
     x = np.array([start + distance - (front - w.x) for w in positions])
-    z = np.array([road.elevation(x[i], track=w.track) for i, w in enumerate(positions)])
-    dz = np.array([road.slope(x[i], track=w.track) for i, w in enumerate(positions)])
+    both = [road.profile(x[i], track=w.track) for i, w in enumerate(positions)]
+    z = np.array([b[0] for b in both])
+    dz = np.array([b[1] for b in both])
     return WheelInputs(time=t, names=tuple(w.name for w in positions),
                        z=np.ascontiguousarray(z, dtype=np.float64),
                        v=np.ascontiguousarray(dz * v, dtype=np.float64),

@@ -23,6 +23,7 @@ from .._version import __version__
 from ..errors import ComputationError, InputError
 from ..linear import LinearModel
 from ..params.vehicle import Corner, VehicleParams
+from ._pool import empty_history, return_when_collected
 from .discrete import Discretization, discretize, discretize_modal, warn_if_coarse
 from .hook import KernelController, as_kernel_controller
 from .kernel import ACT_FORCE, ACT_SEMI, ACT_VELOCITY, run
@@ -417,7 +418,7 @@ def simulate_inputs(model: LinearModel, time: np.ndarray,
     for name in names:
         model.output_index(name)  # an unknown name fails before the run
     p = prepare(model, time, exogenous, params=params, controller=controller, x0=x0)
-    Z = np.empty((p.time.size, p.width))
+    Z = empty_history((p.time.size, p.width))
     bad = _run(p, Z)
     W = p.W
     if bad >= 0:
@@ -498,7 +499,9 @@ def _signals(model: LinearModel, names: Sequence[str], W: np.ndarray, Z: np.ndar
         if n.startswith("tire.") and n.endswith(".load") and not n.endswith("total_load"):
             static = float(model.static[n.replace(".load", ".static_load")])
             derived[n.replace(".load", ".total_load")] = ((n,), functools.partial(np.add, static))
-    return Signals(history=Z, rows=rows, derived=derived)
+    signals = Signals(history=Z, rows=rows, derived=derived)
+    return_when_collected(signals, Z)  # nothing else holds the history
+    return signals
 
 
 def _energy(steps: np.ndarray, power: np.ndarray) -> np.ndarray:
