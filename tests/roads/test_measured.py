@@ -155,3 +155,16 @@ def test_in_memory_profile_checks_its_samples():
         MeasuredRoad(x=np.array([0.0, 1.0]), left=np.zeros(3), right=np.zeros(2))
     with pytest.raises(InputError, match="not finite"):
         MeasuredRoad(x=np.array([0.0, 1.0]), left=np.array([0.0, np.nan]), right=np.zeros(2))
+
+
+def test_a_file_is_read_anew_while_synthesised_roads_are_built_once(tmp_path):
+    from ridelab.roads import parse_road
+
+    path = tmp_path / "p.csv"
+    path.write_text("x,z\n0,0\n10,0.01\n")
+    before = parse_road(f"file:{path}").elevation(np.array([10.0]))
+    path.write_text("x,z\n0,0\n10,0.02\n")  # the file changes on disk
+    after = parse_road(f"file:{path}").elevation(np.array([10.0]))
+    assert (before[0], after[0]) == (0.01, 0.02)
+    assert parse_road("iso8608:C,seed=4") is parse_road("iso8608:C,seed=4")
+    assert parse_road("iso8608:C,seed=4") is not parse_road("iso8608:C,seed=5")

@@ -19,6 +19,7 @@ Lengths accept a unit suffix (``50mm``, ``2m``). ``a+b`` superposes roads, e.g.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import re
 from typing import Any
 
@@ -87,8 +88,21 @@ def parse_road(spec: str | Road) -> Road:
     if not isinstance(spec, str) or not spec.strip():
         raise InputError(f"{spec!r} is empty; expected kind:key=value,... with kind one of: "
                          f"{', '.join(ROAD_KINDS)}", where="road spec")
-    roads = [_parse_term(term.strip(), spec) for term in _TERM_SPLIT.split(spec.strip())]
+    return _parsed(spec.strip())
+
+
+def _parsed(spec: str) -> Road:
+    terms = [term.strip() for term in _TERM_SPLIT.split(spec)]
+    roads = [_parse_term(term, spec) if term.lower().startswith("file")
+             else _parse_cached(term, spec) for term in terms]
     return roads[0] if len(roads) == 1 else Superposition(parts=tuple(roads))
+
+
+@functools.lru_cache(maxsize=16)
+def _parse_cached(term: str, spec: str) -> Road:
+    """A road term other than a file (which may change on disk): roads are immutable, and an
+    ISO 8608 synthesis costs milliseconds, so a study's repeated specs are built once."""
+    return _parse_term(term, spec)
 
 
 def _parse_term(term: str, spec: str) -> Road:
