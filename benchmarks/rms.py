@@ -8,6 +8,8 @@ start-up (the first call builds and caches the road and weighting subsystems):
 - ``per_design_ms``: median of `--repeat` calls on one model;
 - ``designs_s``: `--designs` damping variants (front = rear damping from 800 to 3000 N s/m),
   their models built before the timed loop (``model_build_s`` reports that separately);
+- ``sweep_s``: `ridelab.sweep.sweep_rms` end to end over a front x rear damping grid of about
+  `--designs` designs, three objectives (model building, covariance, Pareto front);
 - ``agreement``: largest relative difference between `spectral_rms` and `covariance_rms` over
   every output with a non-negligible RMS, for each track mode.
 
@@ -38,6 +40,7 @@ import ridelab
 from ridelab.analysis.random import covariance_rms, spectral_rms
 from ridelab.roads import parse_road
 from ridelab.simulation import vehicle_wheels
+from ridelab.sweep import sweep_rms
 
 SPEED = 20.0  # m/s
 ROAD = "iso8608:C"
@@ -79,6 +82,18 @@ def many_designs(car: ridelab.Vehicle, road: Any, wheels: Any, count: int) -> di
             "best_damping": float(dampings[best]), "best_seat_fl_a_wk": comfort[best]}
 
 
+def sweep_figures(car: ridelab.Vehicle, count: int) -> dict[str, Any]:
+    """`ridelab.sweep.sweep_rms` end to end on a grid of about `count` designs (front x rear
+    damping), three objectives: models, covariance and the Pareto front [s]."""
+    side = max(2, round(count**0.5))
+    grid = {"suspension.front.damping": list(np.linspace(800.0, 3000.0, side)),
+            "suspension.rear.damping": list(np.linspace(800.0, 3000.0, side))}
+    elapsed, res = _timed(sweep_rms, car, grid, road=ROAD, speed=SPEED,
+                          objectives=["seat.fl.a@Wk", "tire.fl.load", "susp.fl.travel"])
+    return {"sweep_designs": len(res.designs), "sweep_s": elapsed,
+            "sweep_front": len(res.front())}
+
+
 def agreement(car: ridelab.Vehicle) -> dict[str, Any]:
     """Largest relative spectral-vs-covariance difference per track mode."""
     model = car.linear_model()
@@ -114,6 +129,7 @@ def main(argv: list[str]) -> int:
               **per_design(model, road, wheels, args.repeat),
               **per_design(model, road, wheels, args.repeat, pade_order=8, tag="_pade8"),
               **many_designs(car, road, wheels, args.designs),
+              **sweep_figures(car, args.designs),
               "agreement": agreement(car),
               "targets": {"per_design_ms": 2.0, "designs_s_for_1000": 3.0}}
     if args.json:
