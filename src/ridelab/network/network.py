@@ -125,6 +125,7 @@ class Network:
         self._coords: dict[str, _Coordinate] = {}
         self._points: dict[str, _Point] = {}
         self._elements: list[Element] = []
+        self._element_keys: set[tuple[str, str]] = set()
         self._loads: list[_Load] = []
         self._masses: list[_Mass] = []
         self._stiffness: list[tuple[str, float]] = []
@@ -298,8 +299,9 @@ class Network:
         self._require_points(element.a, element.b)
         if element.stiffness < 0.0 or element.damping < 0.0:
             raise InputError(f"element {element.name!r} has a negative rate", where="network")
-        if any(e.name == element.name and e.kind == element.kind for e in self._elements):
+        if (element.name, element.kind) in self._element_keys:
             raise InputError(f"element {element.name!r} declared twice", where="network")
+        self._element_keys.add((element.name, element.kind))
         self._elements.append(element)
 
     @property
