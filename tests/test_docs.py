@@ -36,3 +36,12 @@ def test_controller_reference_is_current():
     assert text == controller_reference(), (
         "docs/controllers.md is stale: regenerate it with "
         "ridelab.controllers.reference.controller_reference()")
+
+
+def test_readme_python_example_runs(tmp_path, monkeypatch):
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    code = text.split("```python\n", 1)[1].split("```", 1)[0]
+    monkeypatch.chdir(tmp_path)  # it writes run.html and sedan.mat
+    exec(compile(code, "README.md", "exec"), {})
+    assert (tmp_path / "run.html").exists()
+    assert (tmp_path / "sedan.mat").exists()
