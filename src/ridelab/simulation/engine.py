@@ -273,8 +273,11 @@ class Prepared:
 
     def kernel_args(self) -> dict[str, Any]:
         """The kernel's arguments (`ridelab.simulation.kernel.run`) but ``z_out``."""
-        return {"phi": self.phi, "partner": self.partner, "gh": self.gh,
-                "ga": np.ascontiguousarray((self.g1 - self.g2).T),
+        def writable(a: np.ndarray) -> np.ndarray:  # one compiled signature, cached or not
+            return np.require(a, requirements=["C", "W"])
+
+        return {"phi": writable(self.phi), "partner": writable(self.partner),
+                "gh": writable(self.gh), "ga": np.ascontiguousarray((self.g1 - self.g2).T),
                 "gb": np.ascontiguousarray(self.g2.T), "E": self.E, "x0": self.x0,
                 **self.arrays}
 
@@ -445,8 +448,8 @@ def _run(p: Prepared, Z: np.ndarray) -> int:
         return run(**args, z_out=Z)
     cuts = groups_of(p.partner, numba.get_num_threads())
     rows, lo, hi = _engagement(p)
-    bad, first = run_linear(p.phi, p.partner, cuts, args["ga"], args["gb"], p.E, p.x0, rows,
-                            lo, hi, Z)
+    bad, first = run_linear(args["phi"], args["partner"], cuts, args["ga"], args["gb"], p.E,
+                            p.x0, rows, lo, hi, Z)
     if first < 0 or 0 <= bad < first:
         return bad
     k0 = max(first - 1, 0)
