@@ -159,3 +159,20 @@ def test_a_linked_parameter_sets_every_key_it_names():
         expected = ridelab.analysis.covariance_rms(both, "iso8608:C", speed=20.0,
                                                    weighting={"seat.fl.a": "Wk"})
         assert design["seat.fl.a@Wk"] == pytest.approx(expected["seat.fl.a@Wk"], rel=1e-12)
+
+
+def test_spectral_method_takes_any_waviness_and_agrees_with_covariance():
+    car = ridelab.preset("mathworks-quarter")
+    grid = {"suspension.damping": [800.0, 2000.0]}
+    cov = sweep_rms(car, grid, objectives=["body.a", "tire.load"])
+    spec = sweep_rms(car, grid, objectives=["body.a", "tire.load"], method="spectral")
+    for a, b in zip(cov.designs, spec.designs, strict=True):
+        for o in ("body.a", "tire.load"):
+            assert a[o] == pytest.approx(b[o], rel=5e-4)  # the methods' documented agreement
+    wavy = sweep_rms(car, grid, objectives=["body.a"], road="iso8608:C,waviness=2.5",
+                     method="spectral")
+    assert all(math.isfinite(d["body.a"]) for d in wavy.designs)
+    with pytest.raises(ridelab.InputError, match="waviness 2.5"):
+        sweep_rms(car, grid, objectives=["body.a"], road="iso8608:C,waviness=2.5")
+    with pytest.raises(ridelab.InputError, match="method"):
+        sweep_rms(car, grid, objectives=["body.a"], method="monte-carlo")

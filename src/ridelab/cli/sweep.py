@@ -59,6 +59,8 @@ def sweep_cmd(
     speed: Annotated[str, typer.Option(help="Speed [m/s] (or 72kmh).")] = "20",
     controller: Annotated[str, typer.Option(help="Linear controller spec, designed for every "
                                             "design.")] = "passive",
+    method: Annotated[str, typer.Option(help="covariance (waviness 2, fast) or spectral (any "
+                                        "waviness).")] = "covariance",
     out: Annotated[Path | None, typer.Option(help="Write the designs to this CSV.")] = None,
     plot: Annotated[Path | None, typer.Option(help="Draw the first two objectives and the "
                                               "Pareto front (PNG/SVG/PDF).")] = None,
@@ -73,7 +75,7 @@ def sweep_cmd(
     names = _objectives(objectives, car.linear_model().outputs)
     with stage(f"sweeping {car.name}", quiet=quiet or json):
         res = sweep_rms(car, parameters, objectives=names, road=road, speed=v,
-                        controller=controller)
+                        controller=controller, method=method)
     files = []
     if out is not None:
         files.append(str(res.to_csv(out)))

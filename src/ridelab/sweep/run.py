@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis import covariance_rms
+from ..analysis import covariance_rms, spectral_rms
 from ..errors import InputError, RidelabError
 from ..linear import unknown_name
 from ..vehicle import Vehicle
@@ -19,6 +19,8 @@ from .grid import design_grid
 from .pareto import pareto_front
 
 __all__ = ["SweepResult", "sweep_report", "sweep_rms"]
+
+_METHODS = {"covariance": covariance_rms, "spectral": spectral_rms}
 
 
 @dataclass(frozen=True)
@@ -182,7 +184,8 @@ def _check_parameters(car: Vehicle, parameters: Mapping[str, Sequence[Any]],
 def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
               objectives: Sequence[str], road: str = "iso8608:C", speed: float = 20.0,
               controller: str = "passive",
-              band: tuple[float, float] | None = None) -> SweepResult:
+              band: tuple[float, float] | None = None,
+              method: str = "covariance") -> SweepResult:
     """Random-road RMS of every design of a grid of vehicle parameters, and its Pareto front.
 
     Parameters
@@ -197,7 +200,7 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
         RMS keys to minimise: an output (``tire.fl.load``), or an output and an ISO 2631-1
         weighting (``seat.fl.a@Wk``).
     road : str
-        an ISO 8608 road of waviness 2 (e.g. ``iso8608:C``).
+        an ISO 8608 road (e.g. ``iso8608:C``); of waviness 2 for ``covariance``.
     speed : float
         [m/s], > 0.
     controller : str
@@ -205,6 +208,9 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
         anew for every design.
     band : tuple of float, optional
         the road's spatial-frequency band [cycles/m] (default as `covariance_rms`).
+    method : {"covariance", "spectral"}
+        `covariance_rms` (about 2 ms a design on the sedan; waviness 2) or `spectral_rms`
+        (about 50 ms; any waviness).
 
     Returns
     -------
@@ -224,16 +230,22 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
 
     if not (isinstance(speed, int | float) and math.isfinite(speed) and speed > 0):
         raise InputError(f"speed {speed!r} must be a finite number > 0 [m/s]", where="speed")
+    if method not in _METHODS:
+        raise InputError(f"method {method!r} must be one of: {', '.join(_METHODS)}",
+                         where="method")
     grid = design_grid(parameters)
     profile = parse_road(road)
-    if not isinstance(profile, Iso8608Road) or profile.waviness != 2.0:
-        raise InputError(f"road {road!r} must be an ISO 8608 random road of waviness 2 "
-                         "(iso8608:<class>): the sweep uses covariance analysis", where="road")
+    if not isinstance(profile, Iso8608Road):
+        raise InputError(f"road {road!r} must be an ISO 8608 random road (iso8608:<class>)",
+                         where="road")
+    if method == "covariance" and profile.waviness != 2.0:
+        raise InputError(f"road {road!r} has waviness {profile.waviness:g}: covariance "
+                         "analysis takes waviness 2 only; use method spectral", where="road")
     weights = _objectives(objectives, car.linear_model().outputs)
     _check_parameters(car, parameters, grid[0])  # a wrong key fails the sweep, not each design
     if controller != "passive" and not hasattr(parse_controller(controller, car), "A"):
         raise InputError(f"controller {controller!r} is nonlinear: a sweep needs a linear "
-                         "controller (its RMS comes from covariance analysis)",
+                         "controller (its RMS comes from analysis, not simulation)",
                          where="controller")
     designs = []
     for values in grid:
@@ -243,8 +255,8 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
             target: Any = design
             if controller != "passive":
                 target = closed_loop(design.linear_model(), parse_controller(controller, design))
-            res = covariance_rms(target, road, speed=speed, weighting=weights or None,
-                                 wheels=vehicle_wheels(design), band=band)
+            res = _METHODS[method](target, road, speed=speed, weighting=weights or None,
+                                   wheels=vehicle_wheels(design), band=band)
             row.update({o: float(res[o]) for o in objectives}, error="")
         except RidelabError as exc:  # this design only: invalid, unstable, not designable
             row.update(dict.fromkeys(objectives, math.nan), error=str(exc))
@@ -255,6 +267,7 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
         d["error"] = d.pop("error")  # last column
     units = car.linear_model().units
     meta = {"vehicle": car.name, "road": road, "speed": float(speed), "controller": controller,
+            "method": method,
             "designs": len(designs), "failed": sum(1 for d in designs if d["error"]),
             "units": {o: units.get(o.partition("@")[0], "") for o in objectives}}
     return SweepResult(tuple(parameters), tuple(objectives), tuple(designs), meta)
