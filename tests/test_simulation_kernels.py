@@ -210,9 +210,12 @@ def test_a_result_pickles_with_its_signals_on_demand():
         assert_allclose(back[name], res[name], rtol=0, atol=0)
 
 
-def test_histories_of_collected_results_are_reused_and_live_ones_never():
+def test_histories_of_collected_results_are_reused_and_live_ones_never(monkeypatch):
     import gc
 
+    from ridelab.simulation import _pool
+
+    monkeypatch.setattr(_pool, "_free", [])  # earlier tests' histories stay out of it
     car = ridelab.preset("mathworks-quarter")
     first = ridelab.simulate(car, road="bump", duration=1.0)
     kept = first["body.a"].copy()

@@ -172,7 +172,7 @@ def test_spectral_method_takes_any_waviness_and_agrees_with_covariance():
     wavy = sweep_rms(car, grid, objectives=["body.a"], road="iso8608:C,waviness=2.5",
                      method="spectral")
     assert all(math.isfinite(d["body.a"]) for d in wavy.designs)
-    with pytest.raises(ridelab.InputError, match="waviness 2.5"):
+    with pytest.raises(ridelab.InputError, match=r"waviness 2\.5"):
         sweep_rms(car, grid, objectives=["body.a"], road="iso8608:C,waviness=2.5")
     with pytest.raises(ridelab.InputError, match="method"):
         sweep_rms(car, grid, objectives=["body.a"], method="monte-carlo")
