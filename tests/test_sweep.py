@@ -176,3 +176,11 @@ def test_spectral_method_takes_any_waviness_and_agrees_with_covariance():
         sweep_rms(car, grid, objectives=["body.a"], road="iso8608:C,waviness=2.5")
     with pytest.raises(ridelab.InputError, match="method"):
         sweep_rms(car, grid, objectives=["body.a"], method="monte-carlo")
+
+
+def test_cli_sweep_prints_the_front_as_a_table(capsys):
+    assert main(["sweep", "mathworks-quarter", "--set", "suspension.damping=500:2500:3",
+                 "--objectives", "body.a,tire.load", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "Pareto front of 3" in out  # the title wraps to the table's width
+    assert "suspension.damping" in out
