@@ -184,3 +184,27 @@ def test_cli_sweep_prints_the_front_as_a_table(capsys):
     out = capsys.readouterr().out
     assert "Pareto front of 3" in out  # the title wraps to the table's width
     assert "suspension.damping" in out
+
+
+def test_a_controller_parameter_fills_the_spec_of_every_design():
+    from ridelab.analysis import covariance_rms
+    from ridelab.controllers import closed_loop, parse_controller
+    from ridelab.simulation import vehicle_wheels
+
+    car = ridelab.preset("mathworks-quarter")
+    res = sweep_rms(car, {"controller.w": [1e3, 1e6]}, controller="lqr:tire.defl={w}",
+                    objectives=["body.a", "tire.load"])
+    for design in res.designs:
+        spec = f"lqr:tire.defl={design['controller.w']}"
+        direct = covariance_rms(closed_loop(car.linear_model(), parse_controller(spec, car)),
+                                "iso8608:C", speed=20.0, wheels=vehicle_wheels(car))
+        assert design["tire.load"] == pytest.approx(direct["tire.load"], rel=1e-12)
+    # weighting the tyre deflection more holds the road better and rides harder
+    soft, firm = res.designs
+    assert firm["tire.load"] < soft["tire.load"]
+    assert firm["body.a"] > soft["body.a"]
+    with pytest.raises(ridelab.InputError, match=r"controller\.q"):
+        sweep_rms(car, {"controller.w": [1.0, 2.0]}, controller="lqr:tire.defl={q}",
+                  objectives=["body.a"])
+    with pytest.raises(ridelab.InputError, match=r"controller\.w"):
+        sweep_rms(car, {"controller.w": [1.0, 2.0]}, controller="lqr", objectives=["body.a"])

@@ -58,7 +58,8 @@ def sweep_cmd(
     road: Annotated[str, typer.Option(help="ISO 8608 road spec.")] = "iso8608:C",
     speed: Annotated[str, typer.Option(help="Speed [m/s] (or 72kmh).")] = "20",
     controller: Annotated[str, typer.Option(help="Linear controller spec, designed for every "
-                                            "design.")] = "passive",
+                                            "design; {name} takes the values of --set "
+                                            "controller.name=...")] = "passive",
     method: Annotated[str, typer.Option(help="covariance (waviness 2, fast) or spectral (any "
                                         "waviness).")] = "covariance",
     out: Annotated[Path | None, typer.Option(help="Write the designs to this CSV.")] = None,

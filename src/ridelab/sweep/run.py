@@ -149,9 +149,36 @@ def _objectives(names: Sequence[str], outputs: Sequence[str]) -> dict[str, str]:
     return weights
 
 
+_CONTROLLER = "controller."  # a parameter of the controller spec, not of the vehicle file
+
+
 def _changes(values: Mapping[str, Any]) -> dict[str, Any]:
     """File changes of one design: a parameter ``a+b`` sets both keys to its value."""
-    return {key: value for name, value in values.items() for key in name.split("+")}
+    return {key: value for name, value in values.items() if not name.startswith(_CONTROLLER)
+            for key in name.split("+")}
+
+
+def _spec(template: str, values: Mapping[str, Any]) -> str:
+    """The controller spec of one design: ``{name}`` filled from ``controller.<name>``."""
+    fill = {k[len(_CONTROLLER):]: v for k, v in values.items() if k.startswith(_CONTROLLER)}
+    return template.format_map(fill) if fill else template
+
+
+def _check_template(template: str, parameters: Mapping[str, Sequence[Any]]) -> None:
+    """Every ``{name}`` of the controller spec has a ``controller.<name>`` parameter, and
+    every such parameter a place in the spec."""
+    import string
+
+    try:
+        slots = {f for _, f, _, _ in string.Formatter().parse(template) if f is not None}
+    except ValueError as exc:
+        raise InputError(f"controller spec {template!r}: {exc}", where="controller") from None
+    given = {k[len(_CONTROLLER):] for k in parameters if k.startswith(_CONTROLLER)}
+    for name in sorted(slots ^ given):
+        where = "controller" if name in slots else f"{_CONTROLLER}{name}"
+        raise InputError(f"controller spec {template!r} and the parameters disagree: "
+                         f"{{{name}}} needs a parameter {_CONTROLLER}{name}, and a "
+                         f"{_CONTROLLER}<name> parameter a {{name}} in the spec", where=where)
 
 
 def _same_model(a: Vehicle, b: Vehicle) -> bool:
@@ -169,7 +196,7 @@ def _check_parameters(car: Vehicle, parameters: Mapping[str, Sequence[Any]],
     override), and each parameter changes the model: one it does not use would sweep nothing."""
     base = car.modified(_changes(first))
     for key, values in parameters.items():
-        if len(values) < 2:
+        if len(values) < 2 or key.startswith(_CONTROLLER):
             continue
         try:
             other = car.modified(_changes({**first, key: values[1]}))
@@ -205,7 +232,9 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
         [m/s], > 0.
     controller : str
         ``"passive"`` or a linear controller spec (``"lqr"``, ``"hinf:beta=0.5"``), designed
-        anew for every design.
+        anew for every design; ``{name}`` in it takes each value of a parameter
+        ``controller.<name>`` (``"lqr:tire.defl={w}"`` with ``{"controller.w": [1e4, 1e6]}``
+        sweeps an LQR weight).
     band : tuple of float, optional
         the road's spatial-frequency band [cycles/m] (default as `covariance_rms`).
     method : {"covariance", "spectral"}
@@ -243,7 +272,9 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
                          "analysis takes waviness 2 only; use method spectral", where="road")
     weights = _objectives(objectives, car.linear_model().outputs)
     _check_parameters(car, parameters, grid[0])  # a wrong key fails the sweep, not each design
-    if controller != "passive" and not hasattr(parse_controller(controller, car), "A"):
+    _check_template(controller, parameters)
+    if controller != "passive" and not hasattr(parse_controller(_spec(controller, grid[0]),
+                                                                car), "A"):
         raise InputError(f"controller {controller!r} is nonlinear: a sweep needs a linear "
                          "controller (its RMS comes from analysis, not simulation)",
                          where="controller")
@@ -254,7 +285,8 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
             design = car.modified(_changes(values))
             target: Any = design
             if controller != "passive":
-                target = closed_loop(design.linear_model(), parse_controller(controller, design))
+                spec = _spec(controller, values)
+                target = closed_loop(design.linear_model(), parse_controller(spec, design))
             res = _METHODS[method](target, road, speed=speed, weighting=weights or None,
                                    wheels=vehicle_wheels(design), band=band)
             row.update({o: float(res[o]) for o in objectives}, error="")
