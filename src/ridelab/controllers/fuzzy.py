@@ -187,15 +187,11 @@ def _relative_model(qc: QuarterCar, tau_r: float) -> tuple[np.ndarray, ...]:
         r[4] += cw[col["road.v"]]
         return r, float(cw[col["act.force"]])
 
-    def difference(of: str, a: str, b: str) -> tuple[np.ndarray, np.ndarray]:
-        (xa, wa), (xb, wb) = getattr(asm, of)(a), getattr(asm, of)(b)
-        return xa - xb, wa - wb
-
     ab, db = relative(asm.acceleration("body.z"))
     aw, dw = relative(asm.acceleration("wheel.z"))
-    travel_rate, _ = relative(difference("velocity", "body.z", "wheel.z"))
-    tyre_rate, _ = relative(difference("velocity", "wheel.z", "road"))
-    travel, _ = relative(difference("displacement", "body.z", "wheel.z"))
+    travel_rate, _ = relative(asm.relative("body.z", "wheel.z", "velocity"))
+    tyre_rate, _ = relative(asm.relative("wheel.z", "road", "velocity"))
+    travel, _ = relative(asm.relative("body.z", "wheel.z"))
     road = np.zeros(5)
     road[4] = -1.0 / tau_r
     A = np.vstack([travel_rate, tyre_rate, ab, aw, road])

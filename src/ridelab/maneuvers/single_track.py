@@ -32,7 +32,7 @@ from scipy.linalg import expm
 
 from ..errors import InputError
 from ..linear import LinearModel
-from ..network import Assembly, Network
+from ..network import Assembly, Network, combine_rows
 from .loads import FIELD_KEYS, ChassisGeometry
 
 if TYPE_CHECKING:
@@ -249,13 +249,13 @@ def road_plane_rows(geom: ChassisGeometry, speed: float, asm: Assembly) -> dict[
     rate, lat_v = asm.coordinate_rows("yaw", 1), asm.coordinate_rows("lat.y", 1)
     front = asm.element_force("tire.front")
     if "steer.delta" in asm.inputs:  # the steered wheel's share of the front force
-        front = _combine((front, 1.0),
+        front = combine_rows((front, 1.0),
                          (asm.input_row("steer.delta"), axle_cornering_stiffness(geom)[0]))
     return {
         "yaw_rate": rate,
-        "lat.a": _combine((asm.coordinate_rows("lat.y", 2), 1.0), (rate, speed)),  # v_y' + v r
+        "lat.a": combine_rows((asm.coordinate_rows("lat.y", 2), 1.0), (rate, speed)),  # v_y' + v r
         "lat.v": lat_v,
-        "sideslip": _combine((lat_v, 1.0 / speed)),
+        "sideslip": combine_rows((lat_v, 1.0 / speed)),
         "tire.front.side_force": front,
         "tire.rear.side_force": asm.element_force("tire.rear"),
     }
@@ -279,12 +279,6 @@ def velocity_model(asm: Assembly, free: tuple[str, ...], rows: Mapping[str, Rows
         raise AssertionError(f"the network depends on the displacements of {free}")
     return (asm.A[np.ix_(keep, keep)], asm.B[keep], np.ascontiguousarray(C[:, keep]),
             np.array([r[1] for r in rows.values()]))
-
-
-def _combine(*terms: tuple[tuple[np.ndarray, np.ndarray], float]
-             ) -> tuple[np.ndarray, np.ndarray]:
-    """Rows ``sum(factor * rows)`` over ``(rows, factor)`` terms."""
-    return (sum(f * r[0] for r, f in terms), sum(f * r[1] for r, f in terms))
 
 
 def single_track_model(geom: ChassisGeometry, speed: float) -> LinearModel:

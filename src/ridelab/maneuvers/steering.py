@@ -36,7 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..errors import InputError
-from ..network import Assembly, Network
+from ..network import Assembly, Network, combine_rows
 from ..units import G
 from .loads import ChassisGeometry
 from .single_track import (
@@ -403,15 +403,11 @@ def _mechanism_rows(asm: Assembly, mech: SteeringMechanism) -> dict[str, Rows]:
             "steer.moment": (mech.inertia * moment[0], mech.inertia * moment[1])}
 
 
-def _scaled(rows: Rows, factor: float) -> Rows:
-    return factor * rows[0], factor * rows[1]
-
-
 def _mechanism_free(mech: SteeringMechanism) -> tuple[np.ndarray, ...]:
     """No side force: ``J delta'' = (1 + k) R F``."""
     asm = _mechanism_network(mech).assemble()
     rows = _mechanism_rows(asm, mech)
-    rows["tire.front.side_force"] = _scaled(rows["steer.delta"], 0.0)
+    rows["tire.front.side_force"] = combine_rows((rows["steer.delta"], 0.0))
     return (*velocity_model(asm, (), rows), _MECHANISM_OUTPUTS)
 
 
@@ -428,8 +424,9 @@ def _mechanism_load(mech: SteeringMechanism, geom: ChassisGeometry,
     asm = net.assemble()
     rows = _mechanism_rows(asm, mech)
     angle = rows["steer.delta"]
-    rows.update({"tire.front.side_force": _scaled(angle, side),
-                 "lat.a": _scaled(angle, lateral), "yaw_rate": _scaled(angle, v / factor)})
+    rows.update({"tire.front.side_force": combine_rows((angle, side)),
+                 "lat.a": combine_rows((angle, lateral)),
+                 "yaw_rate": combine_rows((angle, v / factor))})
     return (*velocity_model(asm, (), rows), tuple(rows))
 
 

@@ -141,9 +141,9 @@ class ModelBuilder:
         self._static.append((f"susp{s}.static_force",
                              lambda asm, n=f"susp{s}", a=f"act{s}": _sum_forces(asm, (n, a))))
         self._static.append((f"susp{s}.static_travel",  # from the unloaded length [m]
-                             lambda asm, a=body_point, b=wheel: _difference(asm, a, b)))
+                             lambda asm, a=body_point, b=wheel: asm.relative(a, b)))
         self._static.append((f"tire{s}.static_defl",
-                             lambda asm, w=wheel, r=road: _difference(asm, w, r)))
+                             lambda asm, w=wheel, r=road: asm.relative(w, r)))
 
     def _suspension(self, corner: Corner, s: str, body_point: str, wheel: str) -> None:
         sp = corner.suspension
@@ -249,13 +249,6 @@ def _sum_forces(asm: Assembly, names: tuple[str, ...]) -> tuple[np.ndarray, np.n
             fx, fw = asm.element_force(e.name, e.kind)
             cx, cw = cx + fx, cw + fw
     return cx, cw
-
-
-def _difference(asm: Assembly, a: str, b: str) -> tuple[np.ndarray, np.ndarray]:
-    """Rows of the displacement of point a relative to point b."""
-    ax, aw = asm.displacement(a)
-    bx, bw = asm.displacement(b)
-    return ax - bx, aw - bw
 
 
 def _sum_forces_of(asm: Assembly, elements: tuple[tuple[str, str | None], ...]

@@ -1,5 +1,5 @@
 """The lumped-parameter network assembler that builds every ridelab model."""
 
-from .network import Assembly, Element, Network
+from .network import Assembly, Element, Network, combine_rows
 
-__all__ = ["Assembly", "Element", "Network"]
+__all__ = ["Assembly", "Element", "Network", "combine_rows"]

@@ -33,11 +33,17 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["Assembly", "Element", "Network"]
+__all__ = ["Assembly", "Element", "Network", "combine_rows"]
 
 CoordinateKind = Literal["translation", "rotation"]
 ElementKind = Literal["spring", "damper", "force_actuator", "velocity_actuator", "tire",
                       "anti_roll_bar", "steered_tire"]
+
+
+def combine_rows(*terms: tuple[tuple[np.ndarray, np.ndarray], float]
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Output rows ``sum(factor * rows)`` over ``((cx, cw), factor)`` terms."""
+    return (sum(f * r[0] for r, f in terms), sum(f * r[1] for r, f in terms))
 
 
 @dataclass(frozen=True)
@@ -366,6 +372,11 @@ class Assembly:
     def velocity(self, point: str) -> tuple[np.ndarray, np.ndarray]:
         """Rows ``(cx, cw)`` of the point's velocity [m/s]."""
         return self._rows.velocity(point)
+
+    def relative(self, a: str, b: str, quantity: str = "displacement"
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """Rows of point ``a``'s displacement (or ``"velocity"``) less point ``b``'s."""
+        return self._rows._relative(a, b, quantity)
 
     def acceleration(self, point: str) -> tuple[np.ndarray, np.ndarray]:
         """Rows ``(cx, cw)`` of the point's acceleration [m/s^2] (points on coordinates)."""
