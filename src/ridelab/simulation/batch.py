@@ -21,7 +21,7 @@ from .engine import Prepared, _engagement, prepare, time_grid
 from .kernel import run
 from .linear_kernel import linear_history
 from .run import _speed, vehicle_wheels
-from .signals import STAT_BLOCK, block_statistics
+from .signals import fold_statistics
 
 __all__ = ["BatchResult", "Variant", "simulate_batch"]
 
@@ -120,14 +120,7 @@ def _run_batch(phi, partner, gh, ga, gb, E, road, x0, tyre_rows, tyre_de, tyre_s
                     ctrl_p[v], xc0[v], cmd_act[v], Z[k0:])
             bad = b + k0 if b >= 0 else -1
         status[v] = bad
-        Yt = np.empty((STAT_BLOCK, Wt.shape[2]))
-        for b0 in range(0, nt, STAT_BLOCK):
-            n = min(STAT_BLOCK, nt - b0)
-            if n == STAT_BLOCK:
-                np.dot(Z[b0: b0 + n], Wt[v], Yt)
-                block_statistics(Yt, n, peak[v], sumsq[v])
-            else:
-                block_statistics(np.dot(Z[b0: b0 + n], Wt[v]), n, peak[v], sumsq[v])
+        fold_statistics(Z, Wt[v], 0, nt, peak[v], sumsq[v])
 
 
 def _signature(p: Prepared) -> tuple:

@@ -21,10 +21,11 @@ import numpy as np
 
 from .laws import step as _law_step
 
-__all__ = ["ACT_FORCE", "ACT_SEMI", "ACT_VELOCITY", "BLOCK", "forcing_block", "run"]
+__all__ = ["ACT_FORCE", "ACT_SEMI", "ACT_VELOCITY", "BLOCK", "block_values", "forcing_block",
+           "run"]
 
 ACT_FORCE, ACT_VELOCITY, ACT_SEMI = 0, 1, 2
-BLOCK = 256  # steps of exogenous forcing computed together (in cache: 256 x nx doubles)
+BLOCK = 256  # steps computed together by one small product (forcing, signal values)
 _CHECK_EVERY = 32  # steps between checks that the state is finite
 _REASSOC = {"reassoc", "contract"}  # vectorised sums; NaN and Inf keep their meaning
 
@@ -39,6 +40,16 @@ def forcing_block(E, k, g, pairs, forcing):  # pragma: no cover - compiled
             pairs[r, j] = E[k + r, j]
             pairs[r, ne + j] = E[k + r + 1, j]
     np.dot(pairs, g, forcing)
+
+
+@nb.njit(cache=True)
+def block_values(Z, k0, n, rows_t, out):  # pragma: no cover - compiled
+    """Values of the rows ``rows_t`` (nz, m) on the history steps ``k0 .. k0 + n - 1``: one
+    small product, into ``out`` (BLOCK, m) for a whole block, else a new (n, m) array."""
+    if n == out.shape[0]:
+        np.dot(Z[k0: k0 + n], rows_t, out)
+        return out
+    return np.dot(Z[k0: k0 + n], rows_t)
 
 
 @nb.njit(cache=True, inline="always")

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .kernel import BLOCK, forcing_block
+from .kernel import BLOCK, block_values, forcing_block
 
 __all__ = ["groups_of", "linear_history", "run_linear"]
 
@@ -73,11 +73,7 @@ def _first_outside(z_out, rows, lo, hi, k0, k1):  # pragma: no cover - compiled
     values = np.empty((BLOCK, n))
     for b in range(k0, k1, BLOCK):
         m = min(BLOCK, k1 - b)
-        if m == BLOCK:
-            np.dot(z_out[b: b + m], rows_t, values)
-            block = values
-        else:
-            block = np.dot(z_out[b: b + m], rows_t)
+        block = block_values(z_out, b, m, rows_t, values)
         for k in range(m):
             for i in range(n):
                 if block[k, i] < lo[i] or block[k, i] > hi[i]:

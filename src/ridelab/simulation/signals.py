@@ -16,15 +16,15 @@ import numba as nb
 import numpy as np
 
 from ..linear import unknown_name
+from .kernel import BLOCK, block_values
 
-__all__ = ["STAT_BLOCK", "Signals", "block_statistics"]
+__all__ = ["Signals", "fold_statistics"]
 
 _CHUNK_BYTES = 4 * 2**20 - 4096  # below numpy's 4 MiB threshold for huge-page advice
-STAT_BLOCK = 256  # steps per product when streaming peaks and RMS (in cache)
 
 
 @nb.njit(cache=True, fastmath={"reassoc", "contract"})
-def block_statistics(Yt, n, peak, sumsq):  # pragma: no cover - compiled
+def _fold(Yt, n, peak, sumsq):  # pragma: no cover - compiled
     """Fold the first n rows of ``Yt`` (steps x signals) into the running peak |y| and sum
     of y^2 of each signal (a NaN peak stays NaN: the run failed)."""
     for k in range(n):
@@ -35,25 +35,27 @@ def block_statistics(Yt, n, peak, sumsq):  # pragma: no cover - compiled
             sumsq[i] += y[i] * y[i]
 
 
+@nb.njit(cache=True)
+def fold_statistics(Z, Wt, k0, k1, peak, sumsq):  # pragma: no cover - compiled
+    """Fold the steps ``k0 .. k1 - 1`` of the signals ``y[k] = Z[k] @ Wt`` into their running
+    peak |y| and sum of y^2, a block of steps at a time (never the whole signals)."""
+    Yt = np.empty((BLOCK, Wt.shape[1]))
+    for b in range(k0, k1, BLOCK):
+        n = min(BLOCK, k1 - b)
+        _fold(block_values(Z, b, n, Wt, Yt), n, peak, sumsq)
+
+
 @nb.njit(parallel=True, cache=True)
 def _peak_and_sum_of_squares(Wt, Z, groups, peak, sumsq):  # pragma: no cover - compiled
-    """Peak |y| and sum of y^2 of each signal ``y[k] = Z[k] @ Wt[:, i]`` over all steps, a
-    block of steps at a time (one small product each, never the whole signals), on
-    ``groups`` threads."""
+    """`fold_statistics` over all steps, cut into ``groups`` runs of whole blocks folded on
+    separate threads, then merged."""
     nt, m = Z.shape[0], Wt.shape[1]
-    blocks = (nt + STAT_BLOCK - 1) // STAT_BLOCK
+    blocks = (nt + BLOCK - 1) // BLOCK
     part_peak = np.zeros((groups, m))
     part_sum = np.zeros((groups, m))
     for g in nb.prange(groups):
-        Yt = np.empty((STAT_BLOCK, m))
-        for b in range(g * blocks // groups, (g + 1) * blocks // groups):
-            k0 = b * STAT_BLOCK
-            n = min(STAT_BLOCK, nt - k0)
-            if n == STAT_BLOCK:
-                np.dot(Z[k0: k0 + n], Wt, Yt)
-                block_statistics(Yt, n, part_peak[g], part_sum[g])
-            else:
-                block_statistics(np.dot(Z[k0: k0 + n], Wt), n, part_peak[g], part_sum[g])
+        fold_statistics(Z, Wt, g * blocks // groups * BLOCK,
+                        min((g + 1) * blocks // groups * BLOCK, nt), part_peak[g], part_sum[g])
     for g in range(groups):
         for i in range(m):
             a = part_peak[g, i]
@@ -158,7 +160,7 @@ class Signals(MutableMapping[str, np.ndarray]):
             Z = self._history
             Wt = np.ascontiguousarray(np.array([self._rows[n] for n in streamed]).T)
             p, ss = np.zeros(len(streamed)), np.zeros(len(streamed))
-            groups = max(1, min(nb.get_num_threads(), Z.shape[0] // (4 * STAT_BLOCK)))
+            groups = max(1, min(nb.get_num_threads(), Z.shape[0] // (4 * BLOCK)))
             with np.errstate(invalid="ignore", over="ignore"):
                 _peak_and_sum_of_squares(Wt, Z, groups, p, ss)
             for i, n in enumerate(streamed):
