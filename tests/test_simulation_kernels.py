@@ -215,13 +215,16 @@ def test_histories_of_collected_results_are_reused_and_live_ones_never(monkeypat
 
     from ridelab.simulation import _pool
 
-    monkeypatch.setattr(_pool, "_free", [])  # earlier tests' histories stay out of it
+    gc.collect()  # earlier tests' garbage (results in reference cycles) goes first
+    monkeypatch.setattr(_pool, "_free", [])
     car = ridelab.preset("mathworks-quarter")
     first = ridelab.simulate(car, road="bump", duration=1.0)
     kept = first["body.a"].copy()
     buf = first.signals._history
     del first
     gc.collect()
+    assert any(b is buf for b in _pool._free)  # returned when its result was collected
+    _pool._free[:] = [buf]  # only it: no other collected history of this size in the way
     second = ridelab.simulate(car, road="bump", duration=1.0)
     assert second.signals._history is buf  # the freed history came back
     third = ridelab.simulate(car, road="bump", duration=1.0)
