@@ -205,3 +205,21 @@ def test_parse_controller_refuses_what_is_not_a_spec_or_a_model(args, message):
     car = ridelab.preset("sedan") if model == "sedan-car" else model
     with pytest.raises(ridelab.InputError, match=message):
         parse_controller(spec, car)
+
+
+@pytest.mark.parametrize("lookup", ["output_index", "input_index"])
+def test_a_signal_index_given_for_a_name_is_refused_naming_it(lookup):
+    model = ridelab.preset("mathworks-quarter").linear_model()
+    with pytest.raises(ridelab.InputError, match=r"5 is of type int: an? (output|input) is "
+                                                 r"named by a string"):
+        getattr(model, lookup)(5)
+
+
+def test_a_cg_that_tips_the_car_over_in_ordinary_driving_is_refused():
+    """body.cg_height = 5.5 m (0.55 mistyped) on the sedan's 1.56 m track: static rollover at
+    1.56 / (2 x 5.5) = 0.14 g, below any road vehicle's; 1.2 m (0.65 g, a van) is accepted."""
+    car = ridelab.preset("sedan")
+    with pytest.raises(InputError, match=r"body\.cg_height.*5\.5 m over a 1\.56 m track tips "
+                                         r"the vehicle over at 0\.14 g"):
+        car.modified({"body.cg_height": 5.5})
+    assert car.modified({"body.cg_height": 1.2}).params.body.cg_height == 1.2

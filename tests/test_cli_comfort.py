@@ -61,3 +61,39 @@ def test_missing_file(run_cli, tmp_path):
     code, _, err = run_cli("comfort", str(tmp_path / "none.csv"))
     assert code == 2
     assert "none.csv" in err
+
+
+def test_start_option_chooses_the_window_and_both_commands_agree(run_json, tmp_path):
+    """`comfort` judges a record after the settling time by default; `--start rest` counts every
+    sample. `compare-measured` takes the same rule with the same option, so one file gives one
+    VDV in both (measured record: the 200 Hz seat signal of a simulation)."""
+    from ridelab.metrics.comfort import evaluate_comfort
+
+    path = _sine_csv(tmp_path / "s.csv", f=4.0, fs=200.0, seconds=10.0)
+    a = pd.read_csv(path)["seat.a"].to_numpy()
+    for start in ("unknown", "rest"):
+        data = run_json("comfort", str(path), "--start", start)
+        ref = evaluate_comfort(a, 200.0, start=start)  # the API on the same samples
+        # the same computation; the rate comes from the CSV's printed time column (~1e-9)
+        assert data["vdv"] == pytest.approx(ref.vdv, rel=1e-7)
+        assert data["duration"] == pytest.approx(ref.duration, rel=1e-7)
+        both = run_json("compare-measured", "youb-quarter-seat", str(path),
+                        "--road", "flat", "--speed", "10", "--start", start)
+        assert both["start"] == start
+        assert both["measured"]["vdv"] == pytest.approx(data["vdv"], rel=1e-12)
+    unknown = run_json("comfort", str(path))
+    rest = run_json("comfort", str(path), "--start", "rest")
+    assert unknown["duration"] < rest["duration"]  # the settling time left out
+
+
+def test_bad_start_and_a_record_too_short_for_it_exit_2(run_cli, tmp_path):
+    path = _sine_csv(tmp_path / "s.csv", fs=200.0, seconds=2.0)  # shorter than Wk's 3.89 s
+    code, out, err = run_cli("comfort", str(path), "--start", "sometimes")
+    assert code == 2 and "--start" in err and len(err.strip().splitlines()) == 1
+    code, out, err = run_cli("compare-measured", "youb-quarter-seat", str(path), "--road",
+                             "flat", "--start", "unknown")
+    assert code == 2 and "s.csv" in err and "settling" in err, err
+    assert len(err.strip().splitlines()) == 1 and out == ""
+    code, out, err = run_cli("compare-measured", "youb-quarter-seat", str(path), "--road",
+                             "flat")  # from rest (the default) a 2 s record is judged whole
+    assert code == 0, err

@@ -49,6 +49,11 @@ def unknown_name(kind: str, name: str, known: Sequence[str]) -> InputError:
     known : sequence of str
         the valid names (the closest are suggested).
     """
+    if not isinstance(name, str):  # e.g. an index given for a name
+        article = "an" if kind[:1] in "aeiou" else "a"
+        return InputError(f"{kind} {name!r} is of type {type(name).__name__}: {article} {kind} "
+                          f"is named by a string, e.g. {known[0]!r}" if known else
+                          f"{kind} {name!r} is of type {type(name).__name__}, not a name")
     close = difflib.get_close_matches(name, known, n=3)
     hint = f" (did you mean {', '.join(close)}?)" if close else ""
     listing = ", ".join(known[:40]) + (" ..." if len(known) > 40 else "")

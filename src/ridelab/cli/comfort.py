@@ -30,6 +30,9 @@ RateOpt = Annotated[str | None, typer.Option(
 UnitOpt = Annotated[str | None, typer.Option(
     "--unit", help="Unit of the signal columns when the header gives none: m/s^2, mm/s^2, g, "
     "mg.")]
+StartOpt = Annotated[str, typer.Option(
+    "--start", help="unknown: a window of a longer drive, judged after the weighting's "
+    "settling time (ISO 8041); rest: the record starts at rest, every sample counts.")]
 ResampleOpt = Annotated[bool, typer.Option(
     "--resample", help="Interpolate non-uniform or gapped time onto a uniform grid instead "
     "of refusing the file.")]
@@ -59,6 +62,13 @@ def read_signal(path: Path, column: str | None) -> tuple[np.ndarray, float, str]
     return values, record.rate, name
 
 
+def check_start(start: str) -> None:
+    """Refuse a ``--start`` other than ``unknown`` or ``rest``."""
+    if start not in ("unknown", "rest"):
+        raise InputError(f"{start!r} must be 'unknown' (a window of a longer drive) or 'rest' "
+                         "(the record starts at rest)", where="--start")
+
+
 def _axes(text: str) -> list[str]:
     names = [n.strip() for n in text.split(",")]
     if len(names) != 3 or not all(names):
@@ -83,6 +93,7 @@ def comfort_cmd(
     rate: RateOpt = None,
     unit: UnitOpt = None,
     resample: ResampleOpt = False,
+    start: StartOpt = "unknown",
     json: JsonOpt = False,
 ) -> None:
     """ISO 2631-1 weighted RMS, VDV, MTVV, crest factor and comfort reaction of a signal."""
@@ -92,6 +103,7 @@ def comfort_cmd(
     from ..metrics.seat_axes import evaluate_seat_axes
     from ..metrics.weighting import check_sample_rate
 
+    check_start(start)
     if axes is not None:
         if column is not None:
             raise InputError("give either --column or --axes, not both", where="--axes")
@@ -105,7 +117,8 @@ def comfort_cmd(
         check_sample_rate(record.rate, "Wk", where=str(csv))  # Wk and Wd: one band
         try:
             result = evaluate_seat_axes(x, y, z, record.rate,
-                                        purpose="health" if purpose == "health" else "comfort")
+                                        purpose="health" if purpose == "health" else "comfort",
+                                        start="rest" if start == "rest" else "unknown")
         except InputError as exc:  # e.g. a record shorter than the settling time
             raise InputError(str(exc), where=str(csv)) from None
         data = {"signals": dict(zip("xyz", names, strict=True)), "resampled": record.resampled,
@@ -124,7 +137,8 @@ def comfort_cmd(
     name, a = next(iter(record.signals.items()))
     check_sample_rate(record.rate, weighting, where=str(csv))
     try:
-        res = evaluate_comfort(np.asarray(a), record.rate, weighting=weighting)
+        res = evaluate_comfort(np.asarray(a), record.rate, weighting=weighting,
+                               start="rest" if start == "rest" else "unknown")
     except InputError as exc:  # e.g. a record shorter than the settling time
         raise InputError(str(exc), where=str(csv)) from None
     data = {"signal": name, "unit": record.units[name], "resampled": record.resampled,

@@ -12,7 +12,15 @@ from ..errors import InputError
 from ..fileio import check_output_file
 from ..units import parse_quantity
 from .app import ForceOpt, JsonOpt, QuietOpt, command, emit_json, open_vehicle
-from .comfort import RateOpt, ResampleOpt, TimeColumnOpt, UnitOpt, read_measured
+from .comfort import (
+    RateOpt,
+    ResampleOpt,
+    StartOpt,
+    TimeColumnOpt,
+    UnitOpt,
+    check_start,
+    read_measured,
+)
 from .progress import stage
 
 if TYPE_CHECKING:
@@ -72,6 +80,7 @@ def compare_measured_cmd(
     rate: RateOpt = None,
     unit: UnitOpt = None,
     resample: ResampleOpt = False,
+    start: StartOpt = "rest",
     json: JsonOpt = False,
     quiet: QuietOpt = False,
     force: ForceOpt = False,
@@ -83,6 +92,7 @@ def compare_measured_cmd(
     from ..metrics.comfort import evaluate_comfort
     from ..simulation import simulate
 
+    check_start(start)
     car = open_vehicle(file)
     v = parse_quantity(speed, "speed", name="--speed")
     if not (math.isfinite(v) and v >= 0.0):
@@ -98,6 +108,16 @@ def compare_measured_cmd(
     if steps * substeps > MAX_STEPS:
         raise InputError(f"{steps} samples at {substeps} simulation steps each: a comparison "
                          f"simulates at most {MAX_STEPS} steps", where=str(measured))
+    fs = record.rate
+    # by default the record is taken to start as the simulation does, at rest on the road's
+    # flat lead-in: both are weighted from their first sample; with --start unknown both
+    # leave out the weighting's settling time (the same window of each). The measured record
+    # is judged first: a wrong weighting or a record too short fails before the simulation.
+    begin = "rest" if start == "rest" else "unknown"
+    try:
+        meas = evaluate_comfort(a_measured, fs, weighting=weighting, start=begin)
+    except InputError as exc:  # a record shorter than the settling time, a weighting
+        raise InputError(str(exc), where=str(measured)) from None
     dt = record.step / substeps
     duration = record.step * (steps - 1)
     with stage(f"simulating {car.name} for {duration:.3g} s", quiet=quiet or json):
@@ -108,11 +128,7 @@ def compare_measured_cmd(
     if a_sim.size != steps:
         raise InputError(f"the simulation gave {a_sim.size} samples for {steps} measured",
                          where=str(measured))
-    fs = record.rate
-    # the comparison assumes the record starts as the simulation does, at rest on the road's
-    # flat lead-in: both are weighted from their first sample (no settling time left out)
-    meas = evaluate_comfort(a_measured, fs, weighting=weighting, start="rest")
-    sim = evaluate_comfort(a_sim, fs, weighting=weighting, start="rest")
+    sim = evaluate_comfort(a_sim, fs, weighting=weighting, start=begin)
     files = []
     if plot is not None:
         t = record.abscissa - record.abscissa[0]
@@ -122,7 +138,7 @@ def compare_measured_cmd(
                     f"simulated {chosen}: a_w {sim.weighted_rms:.3g} m/s^2"))))
     ratio = sim.weighted_rms / meas.weighted_rms if meas.weighted_rms > 0 else math.nan
     data = {"signal": chosen, "column": name, "unit": record.units[name],
-            "duration": duration, "rate": fs, "resampled": record.resampled,
+            "duration": duration, "rate": fs, "resampled": record.resampled, "start": start,
             "measured": meas.to_dict(), "simulated": sim.to_dict(),
             "ratio": ratio, "files": files}
     if json:
@@ -132,7 +148,9 @@ def compare_measured_cmd(
                f"VDV = {meas.vdv:.4g} m/s^1.75")
     typer.echo(f"simulated {chosen}: a_w = {sim.weighted_rms:.4g} m/s^2 ({sim.comfort}), "
                f"VDV = {sim.vdv:.4g} m/s^1.75")
-    typer.echo(f"simulated / measured a_w = {ratio:.3g} ({meas.weighting}, {duration:.3g} s "
+    window = f"{duration:.3g} s" if start == "rest" else \
+        f"{meas.duration:.3g} s after {meas.settling_time:.3g} s of settling"
+    typer.echo(f"simulated / measured a_w = {ratio:.3g} ({meas.weighting}, {window} "
                f"at {fs:.4g} Hz)")
     for f in files:
         typer.echo(f"wrote {f}", err=True)

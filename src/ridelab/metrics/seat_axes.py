@@ -50,7 +50,8 @@ class SeatAxesResult:
 
 
 def evaluate_seat_axes(x: ArrayLike, y: ArrayLike, z: ArrayLike, fs: float, *,
-                       purpose: Purpose = "comfort") -> SeatAxesResult:
+                       purpose: Purpose = "comfort", start: Start = "unknown"
+                       ) -> SeatAxesResult:
     """Evaluate seat-surface accelerations on three axes and their vector sum.
 
     Parameters
@@ -62,6 +63,9 @@ def evaluate_seat_axes(x: ArrayLike, y: ArrayLike, z: ArrayLike, fs: float, *,
         sampling rate [Hz].
     purpose : {"comfort", "health"}
         which weightings and k factors of ISO 2631-1 apply (see the module docstring).
+    start : {"unknown", "rest"}
+        as in `ridelab.metrics.comfort.evaluate_comfort`: a measured record (leave out each
+        weighting's settling time) or a record that starts at rest (every sample).
 
     Returns
     -------
@@ -71,7 +75,7 @@ def evaluate_seat_axes(x: ArrayLike, y: ArrayLike, z: ArrayLike, fs: float, *,
         raise InputError(f"purpose {purpose!r} must be one of: {', '.join(SEAT_AXES)}",
                          where="purpose")
     table = SEAT_AXES[purpose]
-    results = {axis: evaluate_comfort(a, fs, weighting=table[axis][0])
+    results = {axis: evaluate_comfort(a, fs, weighting=table[axis][0], start=start)
                for axis, a in (("x", x), ("y", y), ("z", z))}
     k = {axis: table[axis][1] for axis in table}
     total = vector_sum(results["x"].weighted_rms, results["y"].weighted_rms,

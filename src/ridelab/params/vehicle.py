@@ -238,6 +238,7 @@ def parse_vehicle(raw: Mapping[str, Any], *, where: str = "vehicle") -> VehicleP
     _check_geometry(geometry, model, where)
     _check_geometry_keys(raw.get("geometry", {}), model, where)
     _check_centres(body, geometry, model, where)
+    _check_rollover(body, geometry, model, where)
     corners = _corners(raw, model, geometry, where)
     _check_axles(corners, where)
     seat = _section(SeatParams, raw, "seat", where) if model == "quarter-seat" else None
@@ -356,6 +357,31 @@ def _check_centres(body: BodyParams, g: GeometryParams, model: str, where: str) 
             raise InputError(f"key 'geometry.{key}': value {value!r} m must lie below the "
                              f"body's centre of gravity (body.cg_height = {body.cg_height!r} m)"
                              ": a centre at or above the CG is not a car's", where=where)
+
+
+#: the least static stability factor track / (2 cg_height) [g] a vehicle file may give: heavy
+#: trucks, the least stable road vehicles, have rigid-vehicle factors of about 0.5-0.8 and
+#: rollover thresholds of 0.25-0.4 g with their roll compliance (Winkler, "Rollover of heavy
+#: commercial vehicles", UMTRI Research Review 31(4), 2000); below 0.25 g a vehicle would tip
+#: over in ordinary driving, and the figure is almost always a mistyped cg_height or track
+MIN_STABILITY_FACTOR = 0.25
+
+
+def _check_rollover(body: BodyParams, g: GeometryParams, model: str, where: str) -> None:
+    """Refuse a CG so high over the track that the vehicle would roll over at a lateral
+    acceleration below `MIN_STABILITY_FACTOR` g, rigid (track / (2 cg_height))."""
+    if model not in ("half-roll", "full"):
+        return
+    tracks = [t for t in _tracks(g) if t > 0.0]
+    if not tracks:
+        return
+    track = min(tracks)
+    factor = track / (2.0 * body.cg_height)
+    if factor < MIN_STABILITY_FACTOR:
+        raise InputError(f"key 'body.cg_height': value {body.cg_height!r} m over a {track:g} m "
+                         f"track tips the vehicle over at {factor:.2g} g (track / (2 cg_height));"
+                         f" a road vehicle's is at least {MIN_STABILITY_FACTOR:g} g: check "
+                         "cg_height and the track", where=where)
 
 
 def _tracks(g: GeometryParams) -> tuple[float, float]:
