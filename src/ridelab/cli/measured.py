@@ -90,6 +90,7 @@ def compare_measured_cmd(
     import numpy as np
 
     from ..metrics.comfort import evaluate_comfort
+    from ..metrics.weighting import settling_time
     from ..simulation import simulate
 
     check_start(start)
@@ -112,12 +113,16 @@ def compare_measured_cmd(
     # by default the record is taken to start as the simulation does, at rest on the road's
     # flat lead-in: both are weighted from their first sample; with --start unknown both
     # leave out the weighting's settling time (the same window of each). The measured record
-    # is judged first: a wrong weighting or a record too short fails before the simulation.
+    # is too short for that is refused before the simulation.
     begin = "rest" if start == "rest" else "unknown"
     try:
-        meas = evaluate_comfort(a_measured, fs, weighting=weighting, start=begin)
-    except InputError as exc:  # a record shorter than the settling time, a weighting
-        raise InputError(str(exc), where=str(measured)) from None
+        settling = settling_time(weighting)
+    except InputError as exc:
+        raise InputError(str(exc).removeprefix("weighting: "), where="--weighting") from None
+    if begin == "unknown" and steps - math.ceil(settling * fs) < 2:
+        raise InputError(f"record of {steps / fs:g} s is too short for --start unknown: the "
+                         f"first {settling:.3g} s are the {weighting} filter's settling time "
+                         "(ISO 8041)", where=str(measured))
     dt = record.step / substeps
     duration = record.step * (steps - 1)
     with stage(f"simulating {car.name} for {duration:.3g} s", quiet=quiet or json):
@@ -128,6 +133,10 @@ def compare_measured_cmd(
     if a_sim.size != steps:
         raise InputError(f"the simulation gave {a_sim.size} samples for {steps} measured",
                          where=str(measured))
+    try:
+        meas = evaluate_comfort(a_measured, fs, weighting=weighting, start=begin)
+    except InputError as exc:  # e.g. the weighting or the sample rate
+        raise InputError(str(exc), where=str(measured)) from None
     sim = evaluate_comfort(a_sim, fs, weighting=weighting, start=begin)
     files = []
     if plot is not None:
