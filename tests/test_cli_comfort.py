@@ -89,11 +89,16 @@ def test_start_option_chooses_the_window_and_both_commands_agree(run_json, tmp_p
 def test_bad_start_and_a_record_too_short_for_it_exit_2(run_cli, tmp_path):
     path = _sine_csv(tmp_path / "s.csv", fs=200.0, seconds=2.0)  # shorter than Wk's 3.89 s
     code, out, err = run_cli("comfort", str(path), "--start", "sometimes")
-    assert code == 2 and "--start" in err and len(err.strip().splitlines()) == 1
+    assert code == 2
+    assert "--start" in err
+    assert len(err.strip().splitlines()) == 1
     code, out, err = run_cli("compare-measured", "youb-quarter-seat", str(path), "--road",
                              "flat", "--start", "unknown")
-    assert code == 2 and "s.csv" in err and "settling" in err, err
-    assert len(err.strip().splitlines()) == 1 and out == ""
+    assert code == 2
+    assert "s.csv" in err
+    assert "settling" in err, err
+    assert len(err.strip().splitlines()) == 1
+    assert out == ""
     code, out, err = run_cli("compare-measured", "youb-quarter-seat", str(path), "--road",
                              "flat")  # from rest (the default) a 2 s record is judged whole
     assert code == 0, err

@@ -27,6 +27,8 @@ if TYPE_CHECKING:
     import numpy as np
     from numpy.typing import NDArray
 
+    from ..metrics.comfort import Start
+
 MAX_STEPS = 20_000_000
 """Most simulation steps a comparison runs (a measured record sets the duration)."""
 
@@ -114,7 +116,7 @@ def compare_measured_cmd(
     # flat lead-in: both are weighted from their first sample; with --start unknown both
     # leave out the weighting's settling time (the same window of each). The measured record
     # is too short for that is refused before the simulation.
-    begin = "rest" if start == "rest" else "unknown"
+    begin: Start = "rest" if start == "rest" else "unknown"
     try:
         settling = settling_time(weighting)
     except InputError as exc:

@@ -18,7 +18,7 @@ from typing import Literal
 from numpy.typing import ArrayLike
 
 from ..errors import InputError
-from .comfort import ComfortResult, comfort_label, evaluate_comfort, vector_sum
+from .comfort import ComfortResult, Start, comfort_label, evaluate_comfort, vector_sum
 
 __all__ = ["SEAT_AXES", "SeatAxesResult", "evaluate_seat_axes"]
 
