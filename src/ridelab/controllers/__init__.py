@@ -19,6 +19,7 @@ from .base import (
     Controller,
     KernelController,
     LinearController,
+    SampledController,
     passive,
     state_measurement,
 )
@@ -64,6 +65,7 @@ __all__ = [
     "Option",
     "QuadraticCost",
     "RoadEquilibrium",
+    "SampledController",
     "closed_loop",
     "default_sensors",
     "default_weights",

@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import InputError
-from ..simulation.hook import Controller, KernelController, discretise_linear
+from ..simulation.hook import Controller, KernelController, discretise_linear, pack_linear
+from ..simulation.law_kinds import LAW_LINEAR
 
 if TYPE_CHECKING:
     from ..linear import LinearModel
@@ -27,6 +28,7 @@ __all__ = [
     "Controller",
     "KernelController",
     "LinearController",
+    "SampledController",
     "passive",
     "state_measurement",
     "static_controller",
@@ -175,6 +177,85 @@ class LinearController:
         """
         return LinearController(self.name, self.A, self.B, self.C, self.D, self.measurements,
                                 self.commands, self.sample_time, {**self.info, **entries})
+
+
+@dataclass(frozen=True, eq=False)
+class SampledController:
+    """Discrete linear controller designed at its sample time ``Ts``:
+    ``u[k] = Cd xc[k] + Dd y[k]``, ``xc[k+1] = Ad xc[k] + Bd y[k]``, the command held over
+    the sample (zero-order hold) — the form the kernel runs (`ridelab.simulation.laws`), so it
+    runs as designed, with no discretisation of its own. It has no continuous closed loop:
+    linear analyses (covariance RMS, modes, frequency responses) refuse it; simulate it.
+
+    Attributes
+    ----------
+    name : str
+        the controller's name.
+    Ad, Bd, Cd, Dd : ndarray
+        the discrete law [state per state, state per measurement unit, command unit per
+        state, command unit per measurement unit].
+    measurements, commands : tuple of str
+        as `LinearController`'s.
+    sample_time : float
+        Ts [s], a multiple of the simulation step.
+    info : mapping
+        design data, for reports.
+    """
+
+    name: str
+    Ad: np.ndarray
+    Bd: np.ndarray
+    Cd: np.ndarray
+    Dd: np.ndarray
+    measurements: tuple[str, ...]
+    commands: tuple[str, ...]
+    sample_time: float
+    info: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        where = f"controller {self.name}"
+        object.__setattr__(self, "measurements", tuple(self.measurements))
+        object.__setattr__(self, "commands", tuple(self.commands))
+        nc = int(np.shape(self.Ad)[0]) if np.ndim(self.Ad) == 2 else 0
+        ny, nu = len(self.measurements), len(self.commands)
+        shapes = {"Ad": (nc, nc), "Bd": (nc, ny), "Cd": (nu, nc), "Dd": (nu, ny)}
+        for key, shape in shapes.items():
+            object.__setattr__(self, key, _matrix(getattr(self, key), shape, key, where))
+        if not (isinstance(self.sample_time, int | float) and self.sample_time > 0.0):
+            raise InputError(f"sample_time must be positive [s], got {self.sample_time!r}",
+                             where=where)
+
+    @property
+    def n_states(self) -> int:
+        """Number of controller states."""
+        return int(self.Ad.shape[0])
+
+    @property
+    def is_passive(self) -> bool:
+        """True when the controller drives no actuator."""
+        return not self.commands
+
+    def poles(self) -> np.ndarray:
+        """The law's own eigenvalues as continuous ones, ``ln(z) / Ts`` [1/s]."""
+        if not self.n_states:
+            return np.zeros(0, dtype=complex)
+        return np.log(np.linalg.eigvals(self.Ad).astype(complex)) / self.sample_time
+
+    def kernel_form(self, model: LinearModel, dt: float) -> KernelController:
+        """Its own matrices as the kernel's linear law (the engine checks that the sample
+        time is a multiple of ``dt``).
+
+        Parameters
+        ----------
+        model : LinearModel
+            the simulated model (unused).
+        dt : float
+            the simulation step [s] (unused).
+        """
+        return KernelController(self.name, self.measurements, self.commands,
+                                float(self.sample_time), LAW_LINEAR,
+                                pack_linear(self.Ad, self.Bd, self.Cd, self.Dd),
+                                np.zeros(self.n_states))
 
 
 def static_controller(name: str, gain: np.ndarray, measurements: Sequence[str],

@@ -107,6 +107,7 @@ def design_decentralised_lqr(car: Any, *, weights: Mapping[str, float] | None = 
             else None
         d = design_lqr(q, weights=w, force_weight=force_weight, sensors=measured,
                        road_intensity=road_intensity, sample_time=sample_time)
+        assert isinstance(d.controller, LinearController)  # a continuous design
         parts.append((corner, d.controller))
     meas = tuple(_rename(m, c) for c, k in parts for m in k.measurements)
     cmds = tuple(_rename(u, c) for c, k in parts for u in k.commands)

@@ -33,14 +33,21 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import scipy.linalg
 
 from ..errors import ComputationError, InputError
 from ..linear import LinearModel, unknown_name
-from .base import DEFAULT_SAMPLE_TIME, LinearController, state_measurement, static_controller
+from .base import (
+    DEFAULT_SAMPLE_TIME,
+    LinearController,
+    SampledController,
+    state_measurement,
+    static_controller,
+)
+from .lqr_sampled import sampled_estimator, sampled_lqg, sampled_regulator
 
 __all__ = [
     "DEFAULT_ACTUATOR_NOISE",
@@ -313,6 +320,14 @@ class KalmanFilter:
         frequency (none for accelerometers and a quarter car's travel sensor).
     sensors : tuple of str
         the measured outputs.
+    process : ndarray, shape (n_filter_states, n_filter_states)
+        process-noise intensity ``G W G'`` [state unit^2 / s].
+    measurement : ndarray, shape (n_sensors, n_sensors)
+        measurement-noise intensity ``V`` (the sensors' own and the road velocity's
+        feedthrough) [sensor unit^2 s].
+    cross : ndarray, shape (n_filter_states, n_sensors)
+        cross intensity ``S = G W H'`` of process and measurement noise [state unit x sensor
+        unit].
     """
 
     A: np.ndarray
@@ -324,6 +339,9 @@ class KalmanFilter:
     poles: np.ndarray
     states: tuple[str, ...]
     sensors: tuple[str, ...]
+    process: np.ndarray
+    measurement: np.ndarray
+    cross: np.ndarray
 
 
 def _sensor_intensity(model: LinearModel, sensors: Sequence[str],
@@ -441,7 +459,7 @@ def kalman_filter(model: LinearModel, sensors: Sequence[str], *,
     L = np.linalg.solve(V, C @ P + S.T).T
     states = model.states + tuple(f"road.height{i}" for i in range(r))
     return KalmanFilter(A, B, C, D, L, 0.5 * (P + P.T), np.linalg.eigvals(A - L @ C),
-                        states, sensors)
+                        states, sensors, G @ W @ G.T, V, S)
 
 
 # -- design ----------------------------------------------------------------------------------
@@ -461,9 +479,10 @@ class LQRDesign:
         regulator eigenvalues eig(A - B K) [1/s].
     cost : QuadraticCost
         Q, R, N of the cost in states and commands.
-    controller : LinearController
+    controller : LinearController or SampledController
         full-state (measurements ``state:<name>`` and the road readings) or the LQG
-        controller from the sensors.
+        controller from the sensors (a `SampledController` when designed at its sample
+        time).
     weights : mapping
         the output weights used [1/unit^2].
     equilibrium : RoadEquilibrium
@@ -476,7 +495,7 @@ class LQRDesign:
     riccati: np.ndarray
     poles: np.ndarray
     cost: QuadraticCost
-    controller: LinearController
+    controller: LinearController | SampledController
     weights: Mapping[str, float]
     equilibrium: RoadEquilibrium
     estimator: KalmanFilter | None = None
@@ -514,7 +533,8 @@ def design_lqr(model: LinearModel, *, weights: Mapping[str, float] | None = None
                force_weight: float = 1e-8, sensors: Sequence[str] | None = None,
                sensor_noise: Mapping[str, float] | None = None,
                road_intensity: float = DEFAULT_ROAD_INTENSITY, name: str = "lqr",
-               sample_time: float | None = DEFAULT_SAMPLE_TIME) -> LQRDesign:
+               sample_time: float | None = DEFAULT_SAMPLE_TIME,
+               design: Literal["continuous", "sampled"] = "continuous") -> LQRDesign:
     """LQR on weighted outputs, full-state or (with `sensors`) LQG.
 
     Parameters
@@ -541,11 +561,18 @@ def design_lqr(model: LinearModel, *, weights: Mapping[str, float] | None = None
         controller name.
     sample_time : float or None
         the rate the simulator runs the controller at [s].
+    design : {"continuous", "sampled"}
+        ``continuous``: the continuous optimum, emulated at `sample_time`; ``sampled``: the
+        optimum for the sampled loop the kernel runs, designed at `sample_time`
+        (`ridelab.controllers.lqr_sampled`: discrete Riccati equations on the zero-order-hold
+        plant). A sampled LQG is a `SampledController`, which linear analysis refuses; a
+        sampled full-state design is a static gain. ``gain``, ``riccati`` and ``poles`` are
+        then the discrete design's (poles as ``ln(z) / Ts`` [1/s]).
 
     Returns
     -------
     LQRDesign
-        gain, Riccati solution, poles, cost and the `LinearController`.
+        gain, Riccati solution, poles, cost and the controller.
 
     Raises
     ------
@@ -554,20 +581,44 @@ def design_lqr(model: LinearModel, *, weights: Mapping[str, float] | None = None
     ComputationError
         a Riccati equation has no stabilising solution.
     """
-    commands = _actuators(model, f"controller {name}")
+    where = f"controller {name}"
+    if design not in ("continuous", "sampled"):
+        raise InputError(f"design {design!r} must be 'continuous' or 'sampled'", where=where)
+    if design == "sampled" and sample_time is None:
+        raise InputError("a sampled design needs a sample_time [s]", where=where)
+    commands = _actuators(model, where)
     weights = dict(default_weights(model) if weights is None else weights)
     cost = output_cost(model, weights, commands, force_weight=force_weight)
     B = model.B[:, [model.input_index(u) for u in commands]]
-    K, P = lqr_gain(model.A, B, cost)
-    poles = np.linalg.eigvals(model.A - B @ K)
+    if design == "sampled":
+        assert sample_time is not None  # checked above
+        K, P, z = sampled_regulator(model.A, B, cost.Q, cost.R, cost.N, sample_time)
+        poles = np.log(z.astype(complex)) / sample_time
+    else:
+        K, P = lqr_gain(model.A, B, cost)
+        poles = np.linalg.eigvals(model.A - B @ K)
     eq = road_equilibrium(model, tuple(weights))
     info: dict[str, Any] = {"family": "lqr", "weights": weights, "force_weight": force_weight,
-                            "regulator_poles": poles}
+                            "regulator_poles": poles, "design": design}
     if sensors is None:
         controller = _state_controller(name, K, model, eq, commands, info, sample_time)
+        if design == "sampled":  # a gain for the sampled loop, not a continuous one
+            assert sample_time is not None
+            held: LinearController | SampledController = SampledController(
+                name, np.zeros((0, 0)), np.zeros((0, len(controller.measurements))),
+                np.zeros((len(commands), 0)), controller.D, controller.measurements,
+                commands, sample_time, controller.info)
+            return LQRDesign(K, P, poles, cost, held, weights, eq)
         return LQRDesign(K, P, poles, cost, controller, weights, eq)
     kf = kalman_filter(model, sensors, sensor_noise=sensor_noise,
                        road_intensity=road_intensity, equilibrium=eq)
-    controller = _lqg_controller(name, K, kf, commands, info | {"road_intensity":
-                                                                road_intensity}, sample_time)
-    return LQRDesign(K, P, poles, cost, controller, weights, eq, kf)
+    info = info | {"road_intensity": road_intensity}
+    if design == "sampled":
+        assert sample_time is not None
+        M, L, _ = sampled_estimator(kf.A, kf.C, kf.process, kf.measurement, sample_time)
+        lqg: LinearController | SampledController = sampled_lqg(
+            name, K, kf.A, kf.B, kf.C, kf.D, M, L, kf.sensors, commands, sample_time,
+            info | {"feedback": "lqg", "sensors": kf.sensors})
+    else:
+        lqg = _lqg_controller(name, K, kf, commands, info, sample_time)
+    return LQRDesign(K, P, poles, cost, lqg, weights, eq, kf)

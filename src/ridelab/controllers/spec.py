@@ -204,8 +204,11 @@ def _build_passive(model: LinearModel, options: Mapping[str, Any]) -> LinearCont
     return passive()
 
 
-def _build_lqr(target: Any, options: Mapping[str, Any]) -> LinearController:
+def _build_lqr(target: Any, options: Mapping[str, Any]) -> Controller:
     if options["layout"] in ("corners", "corners-lqg"):
+        if options["design"] != "continuous":
+            raise InputError("lqr:design=sampled designs the central layout only (each "
+                             "corner's design is continuous)")
         if not hasattr(target, "linear_model"):
             raise InputError("lqr:layout=corners designs on the vehicle's corners: give the "
                              "Vehicle, not only its model")
@@ -230,7 +233,7 @@ def _build_lqr(target: Any, options: Mapping[str, Any]) -> LinearController:
         sensors = default_sensors(model) if text == "study" else tuple(text.split("+"))
     design = design_lqr(model, weights=weights, force_weight=options["force"],
                         sensors=sensors, road_intensity=options["road"],
-                        sample_time=options["sample_time"])
+                        sample_time=options["sample_time"], design=options["design"])
     return design.controller
 
 
@@ -254,6 +257,10 @@ _LQR_OPTIONS = {
                      "motion) or corners-lqg (per corner from its own sensors); output weights "
                      "and sensors then name the quarter car's outputs",
                      ("central", "corners", "corners-lqg")),
+    "design": Option("continuous", str, "continuous (the continuous optimum, emulated at the "
+                     "sample time) or sampled (the sampled loop's optimum: discrete Riccati "
+                     "equations at the sample time; central layout only)",
+                     ("continuous", "sampled")),
     "sample_time": _SAMPLE_TIME}
 _LQR = Family(
     "lqr", _build_lqr, _LQR_OPTIONS,
