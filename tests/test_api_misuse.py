@@ -223,3 +223,26 @@ def test_a_cg_that_tips_the_car_over_in_ordinary_driving_is_refused():
                                          r"the vehicle over at 0\.14 g"):
         car.modified({"body.cg_height": 5.5})
     assert car.modified({"body.cg_height": 1.2}).params.body.cg_height == 1.2
+
+
+def test_one_passenger_is_changed_by_its_index():
+    """`[[passenger]]` is an array of tables: `passenger.0.body_mass` changes the first one
+    only (the front-left occupant of the sedan, 75 -> 90 kg: the static seat loads rise by the
+    added seated share); without an index, or beyond the array, the key is refused by name."""
+    car = ridelab.preset("sedan")
+    heavier = car.modified({"passenger.0.body_mass": 90.0})
+    assert heavier.params.raw["passenger"][0]["body_mass"] == 90.0
+    assert [p["body_mass"] for p in heavier.params.raw["passenger"][1:]] == \
+        [p["body_mass"] for p in car.params.raw["passenger"][1:]]
+    assert car.params.raw["passenger"][0]["body_mass"] == 75.0  # the original is unchanged
+    def total(p):  # the seated masses and the rigid remainder [kg]
+        return sum(p.masses.values()) + p.rigid_mass
+
+    assert total(heavier.params.passengers[0]) == pytest.approx(90.0, rel=1e-12)
+    assert [total(p) for p in heavier.params.passengers[1:]] == pytest.approx(
+        [total(p) for p in car.params.passengers[1:]], rel=1e-12)
+    with pytest.raises(InputError, match=r"'passenger' is an array of tables: name one by its "
+                                         r"index, e\.g\. 'passenger\.0\.body_mass'"):
+        car.modified({"passenger.body_mass": 90.0})
+    with pytest.raises(InputError, match=r"'7' is not an index of the 4 entries"):
+        car.modified({"passenger.7.body_mass": 90.0})

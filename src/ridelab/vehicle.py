@@ -93,7 +93,8 @@ class Vehicle:
         ----------
         changes : mapping
             dotted file keys to new values, e.g. ``{"suspension.actuator": "velocity",
-            "suspension.front.damping": 2000.0}``; a value of None deletes the key.
+            "suspension.front.damping": 2000.0}``; an entry of an array of tables by its index
+            (``{"passenger.0.seated_mass": 90.0}``); a value of None deletes the key.
         name : str, optional
             the new vehicle's name.
 
@@ -111,20 +112,30 @@ class Vehicle:
                 raise InputError(f"{dotted!r} is of type {type(dotted).__name__}, not a dotted "
                                  "file key (e.g. 'body.mass')", where="changes")
         raw = copy.deepcopy(dict(self.params.raw))
+        where = f"{self.name} (modified)"
         for dotted, value in changes.items():
             *path, last = dotted.split(".")
-            node = raw
+            node: Any = raw
             for key in path:
-                node = node.setdefault(key, {})
-                if not isinstance(node, dict):
-                    raise InputError(f"key {dotted!r}: {key!r} is not a table")
+                if isinstance(node, list):  # an array of tables: [[passenger]] by index
+                    if not (key.isdigit() and int(key) < len(node)):
+                        raise InputError(f"key {dotted!r}: {key!r} is not an index of the "
+                                         f"{len(node)} entries before it (0 to "
+                                         f"{len(node) - 1})", where=where)
+                    node = node[int(key)]
+                else:
+                    node = node.setdefault(key, {})
+                if isinstance(node, list) and key == path[-1]:
+                    raise InputError(f"key {dotted!r}: {key!r} is an array of tables: name "
+                                     f"one by its index, e.g. '{key}.0.{last}'", where=where)
+                if not isinstance(node, dict | list):
+                    raise InputError(f"key {dotted!r}: {key!r} is not a table", where=where)
             if value is None:
                 node.pop(last, None)
             else:
                 node[last] = value
         if name is not None:
             raw["name"] = name
-        where = f"{self.name} (modified)"
         for dotted, value in changes.items():
             shadow = overriding_keys(raw, str(raw.get("model", "")), dotted)
             if value is not None and shadow:
