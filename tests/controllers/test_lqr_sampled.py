@@ -156,3 +156,18 @@ def test_sampled_designs_are_refused_where_they_do_not_apply(quarter, run_cli):
     with pytest.raises(InputError, match="sample_time must be positive"):
         SampledController("x", np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)),
                           np.zeros((1, 1)), ("body.a",), ("act.force",), 0.0)
+
+
+def test_rms_says_when_it_ignores_a_coarse_sample_time(run_cli):
+    """`rms` analyses a linear controller in continuous time: at 10 ms that is far from the
+    sampled loop (the sedan's LQG: seat a_w 0.17 here, 0.29 simulated), so it says so; at the
+    default 1 ms it does not."""
+    code, out, err = run_cli("rms", "mathworks-quarter", "--controller", "lqr:sample_time=0.01",
+                             "--json")
+    assert code == 0, err
+    assert out.startswith("{")
+    assert "is analysed in continuous time: its sample time 0.01 s is not applied" in err
+    code, out, err = run_cli("rms", "mathworks-quarter", "--controller", "lqr", "--json")
+    assert code == 0, err
+    assert "continuous time" not in err
+    assert out.startswith("{")

@@ -69,7 +69,12 @@ def rms_cmd(
     model = car.linear_model()
     target: Vehicle | LinearModel = car
     if controller != "passive":
-        from ..controllers import LinearController, closed_loop, parse_controller
+        from ..controllers import (
+            DEFAULT_SAMPLE_TIME,
+            LinearController,
+            closed_loop,
+            parse_controller,
+        )
         from ..simulation import vehicle_wheels
 
         ctrl = parse_controller(controller, car)
@@ -80,6 +85,11 @@ def rms_cmd(
                              "a continuous state-space form: its RMS needs a simulation "
                              "(ridelab simulate)", where="--controller")
         target = closed_loop(model, ctrl)
+        if ctrl.sample_time is not None and ctrl.sample_time > DEFAULT_SAMPLE_TIME * (1 + 1e-9):
+            warn(f"controller {controller!r} is analysed in continuous time: its sample time "
+                 f"{ctrl.sample_time:g} s is not applied; at {DEFAULT_SAMPLE_TIME * 1e3:g} ms "
+                 "the two agree within ~2 % on the sedan, at coarser sample times the "
+                 "sampled loop can be far worse (ridelab simulate runs it sampled)")
     weights = {} if weighting == "none" else {
         o: weighting for o in model.outputs
         if o.endswith(".a") and o.split(".")[0] in ("seat", "head", "floor")}
