@@ -132,9 +132,11 @@ def build_fmu_model(car: Any, *, controller: Any = "passive",
 
         ctrl = parse_controller(controller, car) if isinstance(controller, str) else controller
         if not isinstance(ctrl, LinearController):
-            raise InputError(f"controller {getattr(ctrl, 'name', controller)!r} is not linear "
-                             "(state space): an FMU holds a linear model; export a linear "
-                             "family (lqr, hinf, pid, ...) or the passive car", where="controller")
+            raise InputError(f"controller {getattr(ctrl, 'name', controller)!r} is not a "
+                             f"continuous state-space controller (a {type(ctrl).__name__}): an "
+                             "FMU holds a continuous linear model; export lqr (design="
+                             "continuous), hinf, active-skyhook or the passive car",
+                             where="controller")
         model = closed_loop(model, ctrl)  # continuous time: a sample_time is not applied
     chosen = model.outputs if outputs is None else tuple(outputs)
     if not chosen:

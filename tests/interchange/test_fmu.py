@@ -110,7 +110,9 @@ def test_a_step_that_is_not_a_multiple_of_dt_is_refused_by_the_fmu(tmp_path):
     (["-o", "car.zip"], "ends in .fmu"),
     (["-o", "car.fmu", "--outputs", "body.q"], "body.q"),
     (["-o", "car.fmu", "--outputs", ","], "--outputs"),
-    (["-o", "car.fmu", "--controller", "smc"], "not linear"),
+    (["-o", "car.fmu", "--controller", "smc"], "not a continuous state-space controller"),
+    (["-o", "car.fmu", "--controller", "pid"], "not a continuous state-space controller"),
+    (["-o", "car.fmu", "--controller", "lqr:design=sampled"], "a SampledController"),
     (["-o", "car.fmu", "--dt", "0"], "--dt"),
     (["-o", "nowhere/car.fmu"], "does not exist"),
 ])
