@@ -247,7 +247,8 @@ def test_rms_command_linearises_statistically(run_cli, tmp_path):
     assert code == 0, err
     data = json.loads(out)
     assert data["details"]["linearisation"] == "statistical"
-    assert data["details"]["equivalent"][0]["kind"] == "damper"
+    # one entry per curve: the corner's stops and its damper
+    assert sorted(e["kind"] for e in data["details"]["equivalent"]) == ["damper", "stop"]
     code, _, err = run_cli("rms", str(path), "--linearisation", "exact")
     assert code == 2
     assert "--linearisation" in err

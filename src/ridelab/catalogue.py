@@ -110,8 +110,9 @@ class ElementInfo:
         ``tyre``, ``spring``, ``damper``, ``force_actuator``, ``velocity_actuator``,
         ``semi_active_damper``, ``anti_roll_bar``, ``seat`` (a seat's spring and damper),
         ``body_link`` (between a seated body's masses); the nonlinear corrections the
-        simulation applies through an input: ``lift_off`` (a tyre's unilateral contact) and
-        ``suspension_curve`` (bump stops and damper characteristics).
+        simulation applies through an input (the mounts of `ridelab.elements`): ``lift_off``
+        (a tyre's unilateral contact), ``suspension_curve`` (bump stops, spring and damper
+        characteristics) and ``anti_roll_bar_curve`` (an anti-roll bar's characteristic).
     corner : str
         the corner it belongs to (``""``: one-corner model, or none).
     seat : str

@@ -48,11 +48,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ndtr
 
+from ..elements import CurveKind, placed_curves
 from ..errors import ComputationError, InputError
 from ..metrics.weighting import weighting_response
 from ..models.build import build_linear_model
-from ..params import curves
-from ..params.vehicle import VehicleParams
+from ..params.vehicle import Corner, VehicleParams
 from ..roads import Road, WheelPosition
 from ..vehicle import Vehicle
 from ._random_case import RMSResult, _case
@@ -96,47 +96,39 @@ def gaussian_gain(x: np.ndarray, f: np.ndarray, mean: float, sigma: float
 
 @dataclass(frozen=True)
 class _Element:
-    """A curve of one corner: kind (``damper``, ``spring`` or ``stop``), its argument's
-    output, its correction curve over the linear model's tangent."""
+    """A curve of the vehicle (`ridelab.elements`): its kind, place (corner names), where
+    (corner or axle, for the details), its argument's output and correction input, its
+    correction curve over the linear model's tangent."""
 
-    corner: int
-    kind: str
+    kind: CurveKind
+    place: tuple[str, ...]
+    where: str
     argument: str
+    input: str
     x: np.ndarray
     c: np.ndarray
 
 
 def _elements(params: VehicleParams) -> list[_Element]:
-    out = []
-    for i, corner in enumerate(params.corners):
-        sp = corner.suspension
-        s = f".{corner.name}" if corner.name else ""
-        table = sp.damper_table()
-        if table is not None:
-            x, c = curves.correction(*table, sp.damping)
-            out.append(_Element(i, "damper", f"susp{s}.rate", x, c))
-        spring = sp.spring_table()
-        if spring is not None:
-            x, c = curves.correction(*spring, sp.stiffness)
-            out.append(_Element(i, "spring", f"susp{s}.travel", x, c))
-        if sp.travel_limit is not None:
-            from ..simulation.engine import _stop_curve
+    model = build_linear_model(params, nonlinear=True)
+    corners = {c.name: c for c in params.corners}
+    return [_Element(kind, tuple(c.name for c in place), element.corner or element.axle,
+                     element.reads[kind.argument], element.input, *curve)
+            for element, kind, place, curve in placed_curves(model.catalogue, corners)]
 
-            x, c = _stop_curve(sp)
-            out.append(_Element(i, "stop", f"susp{s}.travel", x, c))
-    return out
+
+def _place(params: VehicleParams, el: _Element) -> tuple[Corner, ...]:
+    by_name = {c.name: c for c in params.corners}
+    return tuple(by_name[n] for n in el.place)
 
 
 def _equivalent_params(params: VehicleParams, elements: list[_Element],
                        gains: np.ndarray) -> VehicleParams:
-    corners = list(params.corners)
+    corners = {c.name: c for c in params.corners}
     for el, g in zip(elements, gains, strict=True):
-        c = corners[el.corner]
-        sp = c.suspension
-        update = ({"damping": sp.damping + g} if el.kind == "damper"
-                  else {"stiffness": sp.stiffness + g})
-        corners[el.corner] = dataclasses.replace(c, suspension=sp.model_copy(update=update))
-    return dataclasses.replace(params, corners=tuple(corners))
+        place = tuple(corners[n] for n in el.place)
+        corners.update({c.name: c for c in el.kind.with_gain(place, float(g))})
+    return dataclasses.replace(params, corners=tuple(corners[c.name] for c in params.corners))
 
 
 def equivalent_rms(car: Vehicle, road: str | Road, *, speed: float | str,
@@ -187,7 +179,7 @@ def equivalent_rms(car: Vehicle, road: str | Road, *, speed: float | str,
     gains, bias, res, means, iteration = _settle(car, elements, road, speed, asked, wheels,
                                                  weighting)
     added: dict[str, float] = {}
-    dampers = [e for e in elements if e.kind == "damper"]  # the residual's elements
+    dampers = [e for e in elements if e.kind.residual]  # the residual's elements
     if residual and dampers:
         added = _residual(_equivalent_params(car.params, elements, gains), dampers,
                           [means[e.argument] for e in dampers],
@@ -198,7 +190,7 @@ def equivalent_rms(car: Vehicle, road: str | Road, *, speed: float | str,
            for k, v in res.rms.items() if k not in unasked}
     details = {**res.details, "linearisation": "statistical", "iterations": iteration,
                "residual": bool(residual),
-               "equivalent": [{"corner": car.params.corners[e.corner].name, "kind": e.kind,
+               "equivalent": [{"corner": e.where, "kind": e.kind.name,
                                "rate": float(g), "bias": float(b)}
                               for e, g, b in zip(elements, gains, bias, strict=True)]}
     return dataclasses.replace(res, rms=rms, details=details)
@@ -213,9 +205,7 @@ def _settle(car: Vehicle, elements: list[_Element], road: str | Road, speed: flo
     and the number of iterations."""
     gains = np.zeros(len(elements))
     bias = np.zeros(len(elements))
-    scale = np.array([car.params.corners[e.corner].suspension.damping if e.kind == "damper"
-                      else car.params.corners[e.corner].suspension.stiffness
-                      for e in elements]) + 1.0
+    scale = np.array([e.kind.rate(_place(car.params, e)) for e in elements]) + 1.0
     for iteration in range(1, _MAX_ITER + 1):
         params = _equivalent_params(car.params, elements, gains)
         model = build_linear_model(params)
@@ -318,7 +308,7 @@ def _residual(params: VehicleParams, elements: list[_Element], means: Sequence[f
                 power = power * rho
     Sr = np.fft.fft(Rr, axis=-1)[..., : half + 1] / (_GRID * df)  # two-sided, f >= 0
     # the correction inputs' responses; a kernel correction is -C(s) (the sign drops out)
-    cols = [model.input_index(_correction_input(params, e)) for e in elements]
+    cols = [model.input_index(e.input) for e in elements]
     rows = list(case.rows)
     weights = np.ones((len(keys), f.size), dtype=complex)
     for row, (_, w) in enumerate(case.weighted, start=len(case.outputs)):
@@ -342,11 +332,6 @@ def _residual(params: VehicleParams, elements: list[_Element], means: Sequence[f
     return {k: float(max(v, 0.0)) for k, v in zip(keys, var, strict=True)}
 
 
-def _correction_input(params: VehicleParams, el: _Element) -> str:
-    corner = params.corners[el.corner].name
-    return f"nl.susp{'.' + corner if corner else ''}.force"
-
-
 def _means(params: VehicleParams, elements: list[_Element], bias: np.ndarray,
            names: tuple[str, ...]) -> dict[str, float]:
     """Mean of each output under the curves' constant forces ``-bias`` (through the
@@ -356,7 +341,7 @@ def _means(params: VehicleParams, elements: list[_Element], bias: np.ndarray,
     model = build_linear_model(params, nonlinear=True)
     u = np.zeros(len(model.inputs))
     for el, b in zip(elements, bias, strict=True):
-        u[model.input_index(_correction_input(params, el))] -= b
+        u[model.input_index(el.input)] -= b
     x = -np.linalg.solve(model.A, model.B @ u)
     y = model.C @ x + model.D @ u
     return {n: float(y[model.output_index(n)]) for n in names}

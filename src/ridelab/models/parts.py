@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..catalogue import Catalogue, ElementInfo, Signal, describe
+from ..elements import CURVE_KINDS, kinds_of
 from ..linear import LinearModel
 from ..network import Assembly, Network
 from ..params.passenger import ResolvedPassenger
@@ -270,7 +271,7 @@ class ModelBuilder:
             self.input(inp, "N", quantity="nl.tire.force", corner=c)
             self.element(f"nl.tire{s}", "lift_off", corner=c, between=(wheel, road), input=inp,
                          reads={"load": f"tire{s}.load"})
-            if corner.suspension.nonlinear:  # bump stops, a damper curve
+            if any(k.present((corner,)) for k in kinds_of("suspension_curve")):
                 inp = self.net.force_actuator(f"nl.susp{s}", body_point, wheel)
                 self.input(inp, "N", quantity="nl.susp.force", corner=c)
                 self.element(f"nl.susp{s}", "suspension_curve", corner=c,
@@ -340,7 +341,11 @@ class ModelBuilder:
                            quantity="act.velocity", corner=c)
 
     def add_anti_roll_bar(self, axle: str, left: Corner, right: Corner) -> None:
-        """Anti-roll bar of an axle (its value in ``suspension.<axle>.anti_roll_bar``)."""
+        """Anti-roll bar of an axle (its value in ``suspension.<axle>.anti_roll_bar``), and
+        the mounts of the element kinds that act on an axle (`ridelab.elements`: a bar's
+        characteristic)."""
+        for kind in CURVE_KINDS:
+            kind.add_axle_mount(self, axle, left, right)
         k = left.suspension.anti_roll_bar  # equal on both sides (checked with the file)
         if k > 0.0:
             pairs = ((f"body@{left.name}", f"wheel.{left.name}.z"),

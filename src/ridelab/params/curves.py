@@ -25,6 +25,7 @@ import numpy as np
 
 __all__ = [
     "MAX_POINTS",
+    "bar_table",
     "check_passive",
     "correction",
     "damper_table",
@@ -83,9 +84,22 @@ def check_passive(x: np.ndarray, f: np.ndarray, key: str) -> None:
 def damper_table(points: Sequence[Sequence[float]], key: str = "damper_curve"
                  ) -> tuple[np.ndarray, np.ndarray]:
     """A damper's force-velocity curve [m/s, N], checked passive, with a point at 0."""
+    return _passive(points, key, "both compression (< 0) and rebound (> 0)")
+
+
+def bar_table(points: Sequence[Sequence[float]], key: str = "anti_roll_bar_curve"
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """An anti-roll bar's force against the travel difference [m, N], checked passive, with
+    a point at 0."""
+    return _passive(points, key, "both signs of the travel difference (< 0 and > 0)")
+
+
+def _passive(points: Sequence[Sequence[float]], key: str, span: str
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """A table through [0, 0] spanning both signs of its argument, checked passive."""
     x, f = _table(points, key)
     if x[0] > 0.0 or x[-1] < 0.0:
-        raise ValueError(f"{key} must span both compression (< 0) and rebound (> 0)")
+        raise ValueError(f"{key} must span {span}")
     if not np.any(x == 0.0):
         f0 = float(np.interp(0.0, x, f))
         i = int(np.searchsorted(x, 0.0))

@@ -81,6 +81,11 @@ class SuspensionParams(_Section):
     [[m/s, N], ...] (the soft and the firm characteristic; CSV columns ``velocity``,
     ``force``) instead of ``damping_min`` / ``damping_max``, which are then the least and the
     greatest of their force-per-rate ratios (the kernel's clip).
+    ``anti_roll_bar_curve`` [[m, N], ...] (per axle, `ridelab.elements.anti_roll_bar`): the
+    anti-roll bar's force at each wheel against the difference of the left and right travels
+    (through [0, 0], never falling, both signs; lash, a progressive rate; or a CSV file with
+    columns ``travel_difference``, ``force``); ``anti_roll_bar`` is then its tangent at 0 times
+    the track squared (not given).
     """
 
     stiffness: Positive
@@ -108,6 +113,7 @@ class SuspensionParams(_Section):
     spring_curve: list[list[float]] | None = None
     damping_min_curve: list[list[float]] | None = None
     damping_max_curve: list[list[float]] | None = None
+    anti_roll_bar_curve: list[list[float]] | None = None
 
     @model_validator(mode="before")
     @classmethod
@@ -122,6 +128,12 @@ class SuspensionParams(_Section):
                 raise ValueError("spring_curve replaces stiffness (the curve's tangent at the "
                                  "static position is the linear rate): give one of them")
             data["stiffness"] = curves.tangent(*curves.spring_table(data["spring_curve"]))
+        if data.get("anti_roll_bar_curve") is not None:
+            if "anti_roll_bar" in data:
+                raise ValueError("anti_roll_bar_curve replaces anti_roll_bar (the curve's "
+                                 "tangent at 0 times the track squared is the linear roll "
+                                 "stiffness): give one of them")
+            curves.bar_table(data["anti_roll_bar_curve"])
         for side, pick in (("min", 0), ("max", 1)):
             key = f"damping_{side}_curve"
             if data.get(key) is not None and data.get("actuator") == "semi-active":
@@ -179,12 +191,6 @@ class SuspensionParams(_Section):
         if self.bump_stop_curve is None:
             return None
         return curves.stop_table(self.bump_stop_curve)
-
-    @property
-    def nonlinear(self) -> bool:
-        """True when the suspension has a characteristic the simulation corrects for."""
-        return (self.travel_limit is not None or self.damper_table() is not None
-                or self.spring_curve is not None)
 
     @model_validator(mode="after")
     def _curves(self) -> SuspensionParams:

@@ -11,6 +11,7 @@ the most specific wins. The same holds for ``[wheel]`` and ``[tire]``.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -192,7 +193,8 @@ _CURVE_FILES = {"damper_curve": ("velocity", "force"),
                 "bump_stop_curve": ("deflection", "force"),
                 "spring_curve": ("travel", "force"),
                 "damping_min_curve": ("velocity", "force"),
-                "damping_max_curve": ("velocity", "force")}
+                "damping_max_curve": ("velocity", "force"),
+                "anti_roll_bar_curve": ("travel_difference", "force")}
 
 
 def _read_curve_files(raw: dict[str, Any], folder: Path, where: str) -> None:
@@ -239,7 +241,7 @@ def parse_vehicle(raw: Mapping[str, Any], *, where: str = "vehicle") -> VehicleP
     _check_geometry_keys(raw.get("geometry", {}), model, where)
     _check_centres(body, geometry, model, where)
     _check_rollover(body, geometry, model, where)
-    corners = _corners(raw, model, geometry, where)
+    corners = _bar_rates(_corners(raw, model, geometry, where), where)
     _check_axles(corners, where)
     seat = _section(SeatParams, raw, "seat", where) if model == "quarter-seat" else None
     steering = _section(SteeringParams, raw, "steering", where) if "steering" in raw else None
@@ -466,6 +468,37 @@ def _check_axles(corners: tuple[Corner, ...], where: str) -> None:
             names = " and ".join(f"suspension.{c.name}.anti_roll_bar" for c in pair)
             raise InputError(f"{names} differ ({', '.join(f'{v:g}' for v in sorted(values))} "
                              "N m/rad): an anti-roll bar belongs to the axle", where=where)
+
+
+def _bar_rates(corners: tuple[Corner, ...], where: str) -> tuple[Corner, ...]:
+    """The corners with ``anti_roll_bar`` [N m/rad] from an ``anti_roll_bar_curve``: the
+    curve's tangent at 0 [N/m] times the axle's track squared (what the linear bar has)."""
+    given = [c for c in corners if c.suspension.anti_roll_bar_curve is not None]
+    if not given:
+        return corners
+    by_axle: dict[float, list[Corner]] = {}
+    for c in corners:
+        by_axle.setdefault(c.x, []).append(c)
+    rates: dict[str, float] = {}
+    for pair in by_axle.values():
+        tables = [c.suspension.anti_roll_bar_curve for c in pair]
+        if all(t is None for t in tables):
+            continue
+        names = " and ".join(f"suspension.{c.name or 'quarter'}.anti_roll_bar_curve"
+                             for c in pair)
+        if len(pair) != 2:
+            raise InputError(f"{names}: an anti-roll bar needs an axle with two wheels "
+                             "(model half-roll or full)", where=where)
+        if tables[0] != tables[1]:
+            raise InputError(f"{names} differ: an anti-roll bar belongs to the axle",
+                             where=where)
+        table = tables[0]
+        assert table is not None  # the two are equal and not both None
+        slope = curves.tangent(*curves.bar_table(table))
+        for c in pair:
+            rates[c.name] = slope * abs(pair[0].y - pair[1].y) ** 2
+    return tuple(dataclasses.replace(c, suspension=c.suspension.model_copy(
+        update={"anti_roll_bar": rates[c.name]})) if c.name in rates else c for c in corners)
 
 
 def _merge_layers(raw: Mapping[str, Any], section: str, names: tuple[str, ...],

@@ -42,7 +42,6 @@ from .packing import (
     pack_controller,
     pack_elements,
 )
-from .packing import stop_curve as _stop_curve  # noqa: F401  (analysis.equivalent reads it)
 from .result import SimResult
 from .sensors import Sensors, equip, parse_sensors
 from .signals import Signals

@@ -9,8 +9,10 @@ catalogue (`ridelab.catalogue`: which input each element acts through, which out
 and the vehicle's parameters; `kernel_groups` orders them into the kernel's tuples, and `pick`
 takes one variant's tuple out of a batch's stacked group inside compiled code.
 
-Adding an element kind: its descriptor in the model builder, its arrays here (a group's names
-and the function that fills them), and its force in `ridelab.simulation.kernel`.
+Adding an element kind: a correction curve is a module of `ridelab.elements` (its curve, the
+mount it acts through, what it reads); `pack_elements` packs every kind's curves into
+`CURVES` and the kernel needs no change. A force that is not a curve of one row needs a
+group here and its force in `ridelab.simulation.kernel`.
 """
 
 from __future__ import annotations
@@ -25,10 +27,9 @@ from numba.core import types
 from numba.extending import overload
 
 from ..catalogue import Signal, describe, signal_name
+from ..elements import MOUNTS, lift_off, placed_curves
 from ..errors import InputError
 from ..linear import LinearModel
-from ..params import curves
-from ..params.schema import SuspensionParams
 from ..params.vehicle import Corner
 from .hook import KernelController
 from .kernel import ACT_FORCE, ACT_SEMI, ACT_VELOCITY
@@ -52,7 +53,6 @@ __all__ = [
     "pack_elements",
     "pad_curves",
     "pick",
-    "stop_curve",
 ]
 
 #: the unilateral tyres: load rows on the states and the exogenous inputs, static loads,
@@ -77,8 +77,9 @@ GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
 ELEMENT_ARRAYS: tuple[str, ...] = (*TYRES, *CURVES, *ACTUATORS, *CONTROL)
 #: the arrays of rows on the states (transformed with the states into modal coordinates)
 ROW_ARRAYS = ("tyre_rows", "bs_rows", "act_vrows", "meas_rows")
-#: the element kinds the simulation corrects through an input of their own
-CORRECTIONS = ("lift_off", "suspension_curve")
+#: the element kinds the simulation corrects through an input of their own (the mounts of
+#: `ridelab.elements`)
+CORRECTIONS = MOUNTS
 
 
 def kernel_groups(arrays: Mapping[str, Any]) -> dict[str, tuple[Any, ...]]:
@@ -199,28 +200,6 @@ def _stack(rows: list[np.ndarray], width: int) -> np.ndarray:
     return np.ascontiguousarray(np.array(rows, dtype=float).reshape(len(rows), width))
 
 
-def stop_curve(sp: SuspensionParams) -> tuple[np.ndarray, np.ndarray]:
-    """The bump stops' correction curve over the travel [m, N]: zero within the travel limit,
-    the stop's curve (or its linear rate) beyond it each way.
-
-    Parameters
-    ----------
-    sp : SuspensionParams
-        a suspension with a ``travel_limit``.
-    """
-    if sp.travel_limit is None:
-        raise ValueError("bump stops need a travel_limit")
-    limit = float(sp.travel_limit)
-    table = sp.stop_table()
-    if table is None:
-        k = sp.bump_stop_stiffness or 10.0 * sp.stiffness
-        d, f = np.array([0.0, 1.0]), np.array([0.0, k])
-    else:
-        d, f = table
-    return (np.concatenate([-(limit + d[::-1]), limit + d]),
-            np.concatenate([-f[::-1], f]))
-
-
 def pad_curves(curves_: Sequence[tuple[np.ndarray, np.ndarray]],
                width: int | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Breakpoint arrays ``(n, width)`` of several curves, the shorter ones extended along
@@ -245,11 +224,10 @@ def pad_curves(curves_: Sequence[tuple[np.ndarray, np.ndarray]],
 
 def pack_elements(rows: Rows, corners: Mapping[str, Corner]
                   ) -> tuple[dict[str, Any], tuple[tuple[int, float], ...]]:
-    """The kernel's arrays of the unilateral tyres (`TYRES`) and of the suspensions'
-    correction curves (`CURVES`: bump stops over the travel, damper curves over the travel
-    rate), from the model's ``lift_off`` and ``suspension_curve`` elements and the corners'
-    parameters (bump stops and spring tables over the travel, damper curves over the travel
-    rate); and the stops' travel limits by curve index.
+    """The kernel's arrays of the unilateral tyres (`TYRES`, the model's ``lift_off``
+    elements) and of the correction curves (`CURVES`: every curve of the element kinds of
+    `ridelab.elements` on the model's mounts, in the order of the held inputs, kind by kind);
+    and the travel bounds of the curves that have one (the bump stops' limits) by curve index.
 
     Parameters
     ----------
@@ -259,46 +237,32 @@ def pack_elements(rows: Rows, corners: Mapping[str, Corner]
     """
     split, model = rows.split, rows.model
     t_rows, t_exo, t_static, t_on, t_h = [], [], [], [], []
+    for j, name in enumerate(split.held):
+        element = model.catalogue.element_of_input(name)
+        if element is not None and element.kind == lift_off.MOUNT:
+            cx, ce, _ = rows.state(element.reads[lift_off.ARGUMENT])
+            t_rows.append(cx)
+            t_exo.append(ce)
+            t_static.append(model.static[signal_name("tire.static_load",
+                                                     corner=element.corner)])
+            t_on.append(lift_off.on(corners[element.corner]))
+            t_h.append(j)
     c_rows: list[np.ndarray] = []
     c_exo: list[np.ndarray] = []
     c_curves: list[tuple[np.ndarray, np.ndarray]] = []
     c_h: list[int] = []
     stops: list[tuple[int, float]] = []
-    for j, name in enumerate(split.held):
-        element = model.catalogue.element_of_input(name)
-        if element is None:
-            continue
-        c = element.corner
-        if element.kind == "lift_off":
-            cx, ce, _ = rows.state(element.reads["load"])
-            t_rows.append(cx)
-            t_exo.append(ce)
-            t_static.append(model.static[signal_name("tire.static_load", corner=c)])
-            t_on.append(corners[c].tire.lift_off)
-            t_h.append(j)
-        elif element.kind == "suspension_curve":
-            sp = corners[c].suspension
-            if sp.travel_limit is not None:
-                cx, ce, _ = rows.state(element.reads["travel"])
-                stops.append((len(c_h), float(sp.travel_limit)))
-                c_rows.append(cx)
-                c_exo.append(ce)
-                c_curves.append(stop_curve(sp))
-                c_h.append(j)
-            spring = sp.spring_table()
-            if spring is not None:  # a spring table: the tangent at static is in the model
-                cx, ce, _ = rows.state(element.reads["travel"])
-                c_rows.append(cx)
-                c_exo.append(ce)
-                c_curves.append(curves.correction(*spring, sp.stiffness))
-                c_h.append(j)
-            table = sp.damper_table()
-            if table is not None:  # the linear model has the tangent: the rest is corrected
-                cx, ce, _ = rows.state(element.reads["rate"])
-                c_rows.append(cx)
-                c_exo.append(ce)
-                c_curves.append(curves.correction(*table, sp.damping))
-                c_h.append(j)
+    held = {name: j for j, name in enumerate(split.held)}
+    for element, kind, place, curve in placed_curves(model.catalogue, corners,
+                                                     inputs=split.held):
+        cx, ce, _ = rows.state(element.reads[kind.argument])
+        reach = kind.reach(place)
+        if reach is not None:
+            stops.append((len(c_h), reach))
+        c_rows.append(cx)
+        c_exo.append(ce)
+        c_curves.append(curve)
+        c_h.append(held[element.input])
     nx, ne = len(model.states), split.iexo.size
     bs_x, bs_f = pad_curves(c_curves)
     return {

@@ -1,0 +1,46 @@
+"""Spring tables: the spring's (with its helper springs) force against the travel.
+
+Key ``spring_curve`` [[m, N], ...] (the force's change from the static preload against the
+travel from the static position, extension > 0); ``stiffness`` is its tangent there, which
+the linear model carries; the simulation adds the rest through ``nl.susp.<c>.force``.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from ..params import curves
+from ._suspension import added, suspension
+from .kind import Curve, CurveKind
+
+if TYPE_CHECKING:
+    from ..params.vehicle import Corner
+
+__all__ = ["KIND"]
+
+
+class SpringTable(CurveKind):
+    """The spring table of a corner (module docstring)."""
+
+    name = "spring"
+    mount = "suspension_curve"
+    argument = "travel"
+    keys = ("spring_curve",)
+
+    def present(self, place: tuple[Corner, ...]) -> bool:
+        return suspension(place).spring_curve is not None
+
+    def curve(self, place: tuple[Corner, ...]) -> Curve | None:
+        sp = suspension(place)
+        table = sp.spring_table()
+        return None if table is None else curves.correction(*table, sp.stiffness)
+
+    def rate(self, place: tuple[Corner, ...]) -> float:
+        return suspension(place).stiffness
+
+    def with_gain(self, place: tuple[Corner, ...], gain: float) -> tuple[Corner, ...]:
+        return added(place, "stiffness", gain)
+
+
+#: the kind
+KIND = SpringTable()
