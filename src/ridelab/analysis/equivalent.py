@@ -1,7 +1,8 @@
 """Statistical (equivalent) linearisation of the suspension's curves on a random road.
 
 A curve ``C(s)`` (a damper's force against the extension rate, a bump stop's against the
-travel; `ridelab.params.curves`) acted on by a Gaussian argument ``s ~ N(m, σ²)`` is replaced
+travel, an anti-roll bar's against the travel difference: every kind of `ridelab.elements`)
+acted on by a Gaussian argument ``s ~ N(m, σ²)`` is replaced
 by the linear law that minimises the mean-square error (Booton 1954; Roberts & Spanos,
 *Random Vibration and Statistical Linearization*, 1990, ch. 4):
 
@@ -31,7 +32,7 @@ and runs away with a stiff bump stop, whose residual feeds its own engagement). 
 dampers' residuals are kept: a stiff bump stop's residual is no independent excitation (it
 arises only when the travel is large and acts against it), and keeping it over-predicts
 (class D, the catalogue damper below: body acceleration +2.8 % with it, -1.4 % without; the
-stops and the springs are linearised classically). With it
+stops, the springs and the anti-roll bars are linearised classically). With it
 the quarter car's errors against long simulations fall to about 1 % (body acceleration),
 2 % (tyre load) and 4 % (travel, whose remaining deficit sits below 1 Hz: the true rate is
 skewed, not Gaussian; `tests/test_curves.py` has the figures). The outputs' RMS include
