@@ -311,3 +311,30 @@ def test_the_catalogue_states_the_bar_and_statistical_linearisation_takes_it():
         ("front", "anti_roll_bar")]
     lash = equivalent_rms(car, "iso8608:C", speed=20.0, outputs=names)
     assert lash.details["equivalent"][0]["rate"] > 0.0  # the play is taken up on the road
+
+
+def test_statistical_linearisation_of_a_lash_bar_against_long_runs():
+    """Class D at 20 m/s, 200 s: the equivalent rate of the play taken up on the road gives
+    the roll, the bar's travel and the tyre load within 3 % of the runs (measured: 0.3 %,
+    1.1 %, 0.1 %; the sedan with passengers on classes B-D: 1.2 %, 1.0 %, 0.1 %), where the
+    tangent (no bar at all in the play) misses the roll by 8 % and the travel by 11 %. The
+    road's realisation error is taken out by the linear car's run of the same road against
+    its covariance (a control variate: 0.5 % on the roll; none for the bar's travel)."""
+    from ridelab.analysis import covariance_rms
+    from ridelab.analysis.equivalent import equivalent_rms
+
+    raw = _raw()
+    linear = vehicle_from(raw)
+    car = _with_bar(raw, LASH)
+    names = ("body.phi", "arb.front.travel", "tire.fl.load")
+    road = "iso8608:D"
+    eq = equivalent_rms(car, road, speed=20.0, outputs=names)
+    tangent = covariance_rms(car, road, speed=20.0, outputs=names)
+    cov = covariance_rms(linear, road, speed=20.0, outputs=names[::2])
+    runs = {c: ridelab.simulate(c, road=f"{road},seed=1", speed=20.0, duration=200.0,
+                                dt=2e-3, outputs=list(names if c is car else names[::2]))
+            for c in (car, linear)}
+    for name in names:
+        road_error = cov[name] / runs[linear].rms(name) if name in cov.rms else 1.0
+        assert eq[name] / runs[car].rms(name) == pytest.approx(road_error, rel=0.03), name
+    assert tangent["arb.front.travel"] / runs[car].rms("arb.front.travel") > 1.05
