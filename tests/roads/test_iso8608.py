@@ -206,3 +206,34 @@ def test_profile_equals_scipy_spline_value_and_derivative():
     zb, db = bump.profile(x)
     np.testing.assert_allclose(zb, bump.elevation(x), rtol=0, atol=1e-15)
     np.testing.assert_allclose(db, bump.slope(x), rtol=0, atol=1e-13)
+
+
+def test_compiled_profile_loop_gives_the_numpy_paths_numbers(monkeypatch):
+    """`roads._sampling` (used once numba is loaded) repeats the numpy Horner path operation
+    for operation: the same numbers to the last bit, inside, beyond and before one period,
+    at every breakpoint and on both tracks; the numpy path stays what a process without
+    numba uses."""
+    import ridelab.roads.iso8608 as iso
+    from ridelab.roads._sampling import spline_profile
+
+    road = parse_road("iso8608:D,seed=3,length=200,fade=5,tracks=independent")
+    knots = np.arange(-50, 4001) * road.sample_spacing
+    sets = (np.linspace(-150.0, 199.99, 20001), knots,
+            np.concatenate([np.linspace(-2.0, 12.0, 701), np.linspace(150.0, 650.0, 999)]),
+            np.array([-450.0, -200.0, 0.0, 200.0, 400.0, 1e6 + 0.3]))
+    for track in ("left", "right"):
+        spline = road._fast(track)
+        for x in sets:
+            compiled = spline_profile(spline.c3, spline.c2, spline.c1, spline.c0, spline.h,
+                                      road.period, x)
+            # the folded positions are the numpy path's own (np.mod where it folds)
+            ahead = x >= 0.0
+            numpy_path = spline.value_and_slope(np.mod(x[ahead], road.period))
+            for got, want in zip(compiled, numpy_path, strict=True):
+                np.testing.assert_array_equal(got[ahead], want)  # same operations, same order
+            fast = road.profile(x, track=track)
+            monkeypatch.setattr(iso, "_COMPILED_FROM", 10**12)  # the numpy path
+            slow = road.profile(x, track=track)
+            monkeypatch.undo()
+            for got, want in zip(fast, slow, strict=True):
+                np.testing.assert_array_equal(got, want)

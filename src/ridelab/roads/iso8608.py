@@ -33,6 +33,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import sys
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -56,6 +57,8 @@ __all__ = [
     "iso8608_psd",
     "iso8608_variance",
 ]
+
+_COMPILED_FROM = 64  # positions from which `profile` takes the compiled loop (if loaded)
 
 N0: float = 0.1
 """Reference spatial frequency of ISO 8608 [cycles/m]."""
@@ -364,7 +367,8 @@ class _UniformSpline:
 
     def value_and_slope(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Value [m] and first derivative [-] at x in [0, period) [m] (Horner's rule in
-        place: no temporaries beyond one gather buffer)."""
+        place: no temporaries beyond one gather buffer; `ridelab.roads._sampling` is the
+        same arithmetic as one compiled loop)."""
         i, t = self._interval(x)
         g = np.take(self.c3, i)
         z = g * t
@@ -535,8 +539,15 @@ class Iso8608Road(Road):
 
     def profile(self, x: npt.ArrayLike, *, track: Track = "left") -> tuple[FloatArray, FloatArray]:
         x = as_positions(x)
-        flat = x.reshape(-1)
-        value, derivative = self._fast(track).value_and_slope(self._wrapped(flat))
+        flat = np.ascontiguousarray(x.reshape(-1))
+        spline = self._fast(track)
+        if "numba" in sys.modules and flat.size >= _COMPILED_FROM:  # the same numbers, faster
+            from ._sampling import spline_profile
+
+            value, derivative = spline_profile(spline.c3, spline.c2, spline.c1, spline.c0,
+                                               spline.h, self.period, flat)
+        else:
+            value, derivative = spline.value_and_slope(self._wrapped(flat))
         self._fade_in(flat, value, derivative)
         return value.reshape(x.shape)[()], derivative.reshape(x.shape)[()]
 
@@ -558,9 +569,12 @@ class Iso8608Road(Road):
                  derivative: FloatArray | None = None) -> None:
         """Apply the flat lead-in and the fade in place, only where x < fade (the taper is 1
         beyond it): ``z = taper z``, ``dz = taper dz + taper' z``."""
-        near = x < self.fade if self.fade > 0.0 else x < 0.0
-        if not np.any(near):
+        where = np.flatnonzero(x < self.fade if self.fade > 0.0 else x < 0.0)
+        if where.size == 0:
             return
+        # a run's positions increase: the first samples only, a slice (no gathers)
+        near: slice | npt.NDArray[np.intp] = (slice(0, where.size)
+                                              if where[-1] == where.size - 1 else where)
         xs = x[near]
         taper, rate = self._taper(xs), self._taper_slope(xs)
         if derivative is not None:

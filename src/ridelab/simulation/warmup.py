@@ -45,7 +45,8 @@ def kernels_compiled() -> bool:
 
 def _compile_group(group: str) -> None:
     """Run the tiny simulation that compiles one group's kernels (the linear group also
-    compiles the signals' statistics folds, which balances the two)."""
+    compiles the signals' statistics folds and the road spline's loop, which balances the
+    two)."""
     from ..vehicle import preset
     from .run import simulate
 
@@ -54,6 +55,9 @@ def _compile_group(group: str) -> None:
         res = simulate(car, road="bump:height=0.01,length=1", speed=10.0, duration=0.3,
                        linear=True)
         res.metrics()
+        from ..roads._sampling import warm_up
+
+        warm_up()  # the road spline's loop (`ridelab.roads._sampling`), small: it fits here
         import numba
 
         if numba.get_num_threads() > 1:  # a model of several mode groups: the parallel kernel
