@@ -258,3 +258,32 @@ def test_a_sweep_by_affine_models_equals_the_sweep_by_rebuilt_models(monkeypatch
             # the matrices agree to 1e-13; the seat's RMS moves by up to 7e-9 for a relative
             # 1e-14 change of A (the covariance's conditioning: Padé and passenger modes)
             assert a[o] == pytest.approx(b[o], rel=1e-7)
+
+
+def test_batched_sweep_keeps_each_designs_own_error_and_equals_the_rebuilt_sweep(monkeypatch):
+    """The batched covariance (affine models) leaves an unstable design (no damper: modes on
+    the imaginary axis) and an invalid one to the design-by-design path: the same errors,
+    the same RMS."""
+    import ridelab.sweep.run as run
+
+    car = ridelab.preset("mathworks-quarter").modified({"suspension.actuator": "none"})
+    parameters = {"suspension.damping": [0.0, 800.0, 1600.0, 2400.0, -5.0],
+                  "suspension.stiffness": [12e3, 20e3]}
+    objectives = ["body.a@Wk", "tire.load"]
+    from ridelab.analysis._batch_covariance import CovariancePlan
+
+    batched = []
+    original = CovariancePlan.variances
+    monkeypatch.setattr(CovariancePlan, "variances",
+                        lambda self, *m: batched.append(original(self, *m)) or batched[-1])
+    fast = sweep_rms(car, parameters, objectives=objectives)
+    assert batched[0][1].tolist() == [False, False, True, True, True, True, True, True]
+    monkeypatch.setattr(run._AffineModels, "probe", classmethod(lambda cls, car, grid: None))
+    slow = sweep_rms(car, parameters, objectives=objectives)
+    assert [d["error"] for d in fast.designs] == [d["error"] for d in slow.designs]
+    assert "not asymptotically stable" in fast.designs[0]["error"]
+    assert "damping" in fast.designs[8]["error"]
+    for a, b in zip(fast.designs, slow.designs, strict=True):
+        for o in objectives:
+            # two exact methods (modal and Schur) on a 2-mass model: round-off only
+            assert a[o] == pytest.approx(b[o], rel=1e-10, nan_ok=True)

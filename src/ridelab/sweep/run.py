@@ -333,6 +333,22 @@ class _AffineModels:
         A, B, C, D = mats
         return dataclasses.replace(self.base, A=A, B=B, C=C, D=D)
 
+    def stacked(self, grid: Sequence[Mapping[str, Any]], rows: list[int], inputs: list[int]
+                ) -> tuple[np.ndarray, ...]:
+        """A, B, C, D of every design of `grid` stacked along a first axis, only the output
+        `rows` and the `inputs` columns, each entry combined as `model` combines it."""
+        shifts = np.array([[float(v[k]) for k in self.keys] for v in grid]) - self.origin
+        pick = (np.s_[:, :], np.s_[:, inputs], np.s_[rows, :], np.ix_(rows, inputs))
+        stacks = []
+        for i, m in enumerate("ABCD"):
+            mat = np.repeat(getattr(self.base, m)[pick[i]][None], len(grid), axis=0)
+            for k, part in enumerate(self.parts):
+                step = part[i][pick[i]]
+                for n in np.flatnonzero(shifts[:, k]):  # a zero shift adds nothing (model)
+                    mat[n] += shifts[n, k] * step
+            stacks.append(mat)
+        return tuple(stacks)
+
 
 def _same_structure(a: LinearModel, b: LinearModel) -> bool:
     return (a.states, a.inputs, a.outputs) == (b.states, b.inputs, b.outputs)
@@ -348,8 +364,56 @@ def _rows_close(x: np.ndarray, y: np.ndarray) -> bool:
     return bool(np.all(np.abs(x - y) <= _AFFINE_RTOL * scale))
 
 
-def _evaluate_designs(setting: tuple, grid: Sequence[Mapping[str, Any]]
-                      ) -> list[dict[str, Any]]:
+def _batched_designs(car: Vehicle, affine: _AffineModels, setting: tuple,
+                     grid: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]] | None:
+    """The rows of designs of one structure by one batched covariance analysis
+    (`ridelab.analysis._batch_covariance`); a design it leaves (unstable, ill-conditioned,
+    other wheels) is evaluated on its own. None when the first design's problem fails (each
+    design then gives its own error)."""
+    from ..analysis._batch_covariance import CovariancePlan
+    from ..analysis._random_case import _case
+    from ..simulation import vehicle_wheels
+
+    _, objectives, weights, road, speed, _, band, _ = setting
+    plain = [o for o in objectives if "@" not in o]
+    try:
+        wheels = vehicle_wheels(car.modified(_changes(grid[0])))
+        case = _case(affine.base, road, speed=speed, wheels=wheels, outputs=plain,
+                     weighting=weights or None, band=band)
+        plan = CovariancePlan.of(case)
+    except RidelabError:
+        return None
+    designs: list[dict[str, Any]] = []
+    checked: list[int] = []
+    for i, values in enumerate(grid):
+        row: dict[str, Any] = dict(values)
+        try:
+            design = car.modified(_changes(values))  # checks the design's file
+        except RidelabError as exc:
+            row.update(dict.fromkeys(objectives, math.nan), error=str(exc))
+        else:
+            if vehicle_wheels(design) == wheels:
+                checked.append(i)
+        designs.append(row)
+    variances = np.full((len(grid), len(case.rows)), np.nan)
+    done = np.zeros(len(grid), dtype=bool)
+    if checked:
+        variances[checked], done[checked] = plan.variances(
+            *affine.stacked([grid[i] for i in checked], plan.rows, plan.inputs))
+    keys = case.keys
+    for i, row in enumerate(designs):
+        if "error" in row:
+            continue
+        rms = dict(zip(keys, np.sqrt(np.maximum(variances[i], 0.0)).tolist(), strict=True))
+        if done[i] and all(o in rms for o in objectives):
+            row.update({o: rms[o] for o in objectives}, error="")
+        else:  # as the design-by-design path gives it (its result, or its error)
+            designs[i] = _evaluate_designs(setting, [grid[i]], affine=affine)[0]
+    return designs
+
+
+def _evaluate_designs(setting: tuple, grid: Sequence[Mapping[str, Any]], *,
+                      affine: _AffineModels | None = None) -> list[dict[str, Any]]:
     """The rows of some designs of a sweep (a task of the back end)."""
     from ..controllers import closed_loop, parse_controller
     from ..params import parse_vehicle
@@ -358,7 +422,12 @@ def _evaluate_designs(setting: tuple, grid: Sequence[Mapping[str, Any]]
     raw, objectives, weights, road, speed, controller, band, method = setting
     car = Vehicle(parse_vehicle(raw, where=str(raw.get("name", "vehicle"))))
     plain = [o for o in objectives if "@" not in o]  # only these: 5-10x faster than all
-    affine = _AffineModels.probe(car, grid) if controller == "passive" else None
+    if affine is None and controller == "passive" and len(grid) > 1:
+        affine = _AffineModels.probe(car, grid)
+        if affine is not None and method == "covariance":
+            batched = _batched_designs(car, affine, setting, grid)
+            if batched is not None:
+                return batched
     designs = []
     for values in grid:
         row: dict[str, Any] = dict(values)
