@@ -9,10 +9,13 @@ start-up (the first call builds and caches the road and weighting subsystems):
 - ``designs_s``: `--designs` damping variants (front = rear damping from 800 to 3000 N s/m),
   their models built before the timed loop (``model_build_s`` reports that separately);
 - ``sweep_s``: `ridelab.sweep.sweep_rms` end to end over a front x rear damping grid of about
-  `--designs` designs, three objectives (model building, covariance, Pareto front);
-  ``sweep_ms_per_design`` (target <= 1 ms), and the same sweep with every design's model
-  rebuilt from its network (``sweep_rebuilt_ms_per_design``, the path before the affine
-  combination, in the same run);
+  `--designs` designs, three objectives (each design's file check, its model combined from
+  the affine parts, one batched covariance analysis of all designs, the Pareto front);
+  ``sweep_ms_per_design`` (target <= 1 ms) and its CPU time ``sweep_cpu_ms_per_design`` (the
+  figure to read on a loaded machine), and in the same run the same sweep with every design's
+  model rebuilt from its network and analysed on its own (``sweep_rebuilt_ms_per_design``,
+  ``sweep_rebuilt_cpu_ms_per_design``: the path before the affine combination and the batch);
+  ``load_average`` says how loaded the machine was;
 - ``agreement``: largest relative difference between `spectral_rms` and `covariance_rms` over
   every output with a non-negligible RMS, for each track mode.
 
@@ -58,6 +61,13 @@ def _timed(fn: Any, *args: Any, **kwargs: Any) -> tuple[float, Any]:
     return time.perf_counter() - start, out
 
 
+def _timed_cpu(fn: Any, *args: Any, **kwargs: Any) -> tuple[float, float, Any]:
+    """Wall and CPU time of one call [s] (CPU: this process, one BLAS thread)."""
+    start, cpu = time.perf_counter(), time.process_time()
+    out = fn(*args, **kwargs)
+    return time.perf_counter() - start, time.process_time() - cpu, out
+
+
 def per_design(model: ridelab.LinearModel, road: Any, wheels: Any, repeat: int, *,
                pade_order: int | str = "auto", tag: str = "") -> dict[str, Any]:
     """Start-up and steady time of one covariance analysis [ms]."""
@@ -94,18 +104,24 @@ def sweep_figures(car: ridelab.Vehicle, count: int) -> dict[str, Any]:
     import ridelab.sweep.run as sweep_run
 
     objectives = ["seat.fl.a@Wk", "tire.fl.load", "susp.fl.travel"]
-    elapsed, res = _timed(sweep_rms, car, grid, road=ROAD, speed=SPEED, objectives=objectives)
+    elapsed, cpu, res = _timed_cpu(sweep_rms, car, grid, road=ROAD, speed=SPEED,
+                                   objectives=objectives)
     probe = sweep_run._AffineModels.probe
     sweep_run._AffineModels.probe = classmethod(lambda cls, car, grid: None)  # type: ignore
     try:
-        rebuilt, _ = _timed(sweep_rms, car, grid, road=ROAD, speed=SPEED,
-                            objectives=objectives)
+        rebuilt, rebuilt_cpu, slow = _timed_cpu(sweep_rms, car, grid, road=ROAD, speed=SPEED,
+                                                objectives=objectives)
     finally:
         sweep_run._AffineModels.probe = probe  # type: ignore[method-assign]
     n = len(res.designs)
+    worst = max(abs(a[o] / b[o] - 1.0) for a, b in zip(res.designs, slow.designs, strict=True)
+                for o in objectives)
     return {"sweep_designs": n, "sweep_s": elapsed, "sweep_front": len(res.front()),
             "sweep_ms_per_design": 1e3 * elapsed / n,
+            "sweep_cpu_ms_per_design": 1e3 * cpu / n,
             "sweep_rebuilt_ms_per_design": 1e3 * rebuilt / n,
+            "sweep_rebuilt_cpu_ms_per_design": 1e3 * rebuilt_cpu / n,
+            "sweep_max_rel_diff_vs_rebuilt": worst,
             "target_sweep_ms_per_design": 1.0}
 
 
@@ -146,6 +162,7 @@ def main(argv: list[str]) -> int:
               **many_designs(car, road, wheels, args.designs),
               **sweep_figures(car, args.designs),
               "agreement": agreement(car),
+              "load_average": os.getloadavg()[0],
               "targets": {"per_design_ms": 2.0, "designs_s_for_1000": 3.0}}
     if args.json:
         print(json.dumps(report))

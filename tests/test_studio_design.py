@@ -142,8 +142,10 @@ def test_the_quick_sweep_holds_the_design_itself(sedan):
     assert len(sweep.designs) == 25
     centre = ans.sweep_centre(sweep, sedan)
     res = ans.random_answers(sedan, "passive", road="iso8608:C", speed=20.0)
-    assert centre["seat.fl.a@Wk"] == pytest.approx(res.comfort.rows[0]["seat_aw"], rel=1e-9)
-    assert centre["tire.fl.load"] == pytest.approx(res.corners[0]["tire_load"], rel=1e-9)
+    # the sweep's batched covariance and covariance_rms are two exact methods; the seat's RMS
+    # moves by up to 4e-9 for a relative 1e-15 change of A (the stack's conditioning)
+    assert centre["seat.fl.a@Wk"] == pytest.approx(res.comfort.rows[0]["seat_aw"], rel=2e-8)
+    assert centre["tire.fl.load"] == pytest.approx(res.corners[0]["tire_load"], rel=2e-8)
     with pytest.raises(ridelab.InputError, match="linear controller"):
         ans.quick_sweep(sedan, "skyhook", road="iso8608:C", speed=20.0)
 

@@ -8,7 +8,7 @@ import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -408,13 +408,18 @@ def _batched_designs(car: Vehicle, affine: _AffineModels, setting: tuple,
         if done[i] and all(o in rms for o in objectives):
             row.update({o: rms[o] for o in objectives}, error="")
         else:  # as the design-by-design path gives it (its result, or its error)
-            designs[i] = _evaluate_designs(setting, [grid[i]], affine=affine)[0]
+            designs[i] = _evaluate_designs(setting, [grid[i]], affine)[0]
     return designs
 
 
-def _evaluate_designs(setting: tuple, grid: Sequence[Mapping[str, Any]], *,
-                      affine: _AffineModels | None = None) -> list[dict[str, Any]]:
-    """The rows of some designs of a sweep (a task of the back end)."""
+_PROBE: Literal["probe"] = "probe"
+
+
+def _evaluate_designs(setting: tuple, grid: Sequence[Mapping[str, Any]],
+                      affine: _AffineModels | Literal["probe"] | None = _PROBE
+                      ) -> list[dict[str, Any]]:
+    """The rows of some designs of a sweep (a task of the back end): by `affine` models
+    (the sweep's, or ``"probe"``: probed on these designs; None: each model built)."""
     from ..controllers import closed_loop, parse_controller
     from ..params import parse_vehicle
     from ..simulation import vehicle_wheels
@@ -422,12 +427,13 @@ def _evaluate_designs(setting: tuple, grid: Sequence[Mapping[str, Any]], *,
     raw, objectives, weights, road, speed, controller, band, method = setting
     car = Vehicle(parse_vehicle(raw, where=str(raw.get("name", "vehicle"))))
     plain = [o for o in objectives if "@" not in o]  # only these: 5-10x faster than all
-    if affine is None and controller == "passive" and len(grid) > 1:
-        affine = _AffineModels.probe(car, grid)
-        if affine is not None and method == "covariance":
-            batched = _batched_designs(car, affine, setting, grid)
-            if batched is not None:
-                return batched
+    if affine == _PROBE:
+        affine = _AffineModels.probe(car, grid) if controller == "passive" else None
+    assert not isinstance(affine, str)
+    if affine is not None and method == "covariance" and len(grid) > 1:
+        batched = _batched_designs(car, affine, setting, grid)
+        if batched is not None:
+            return batched
     designs = []
     for values in grid:
         row: dict[str, Any] = dict(values)
@@ -478,7 +484,8 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
     band : tuple of float, optional
         the road's spatial-frequency band [cycles/m] (default as `covariance_rms`).
     method : {"covariance", "spectral"}
-        `covariance_rms` (about 2 ms a design on the sedan; waviness 2) or `spectral_rms`
+        `covariance_rms` (about 1 ms a design on the sedan, the designs of one structure
+        analysed together; waviness 2) or `spectral_rms`
         (about 50 ms; any waviness).
     scheduler, workers, timeout
         where the designs run, 200 to a task (`ridelab.parallel.open_backend`): a Dask
@@ -527,11 +534,13 @@ def sweep_rms(car: Vehicle, parameters: Mapping[str, Sequence[Any]], *,
     chunks = [grid[i:i + _CHUNK] for i in range(0, len(grid), _CHUNK)]
     setting = (dict(car.params.raw), tuple(objectives), weights, road, float(speed), controller,
                band, method)
+    # one affine form for the whole grid, probed once (not once per task)
+    affine = _AffineModels.probe(car, grid) if controller == "passive" else None
     done: dict[int, list[dict[str, Any]]] = {}
     report("designs", 0, len(grid))
     with open_backend(scheduler=scheduler, workers=workers, timeout=timeout) as backend:
         for i, rows in backend.map_unordered(_evaluate_designs,
-                                             [(setting, chunk) for chunk in chunks],
+                                             [(setting, chunk, affine) for chunk in chunks],
                                              name="ridelab-sweep"):
             done[i] = rows
             report("designs", sum(len(r) for r in done.values()), len(grid))
