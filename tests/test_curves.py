@@ -12,8 +12,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import ridelab
+from ridelab.elements import curves
 from ridelab.errors import InputError
-from ridelab.params import curves
 from ridelab.units import G
 from vehicles import preset_dict, write_toml
 

@@ -37,9 +37,9 @@ from typing import Literal
 
 import numpy as np
 
+from ..elements.curves import padded
 from ..errors import InputError
 from ..linear import LinearModel
-from ..params.curves import padded
 from ..simulation.hook import KernelController
 from ..simulation.law_kinds import LAW_SEMIACTIVE, SA_CONTINUOUS, SA_ON_OFF
 from ..vehicle import Vehicle

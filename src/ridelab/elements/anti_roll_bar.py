@@ -25,11 +25,12 @@ whole force) come with a curve (``arb.travel``, ``arb.force`` on a roll half car
 from __future__ import annotations
 
 import dataclasses
-from typing import TYPE_CHECKING
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from ..params import curves
+from . import curves
 from .kind import Builder, Curve, CurveKind
 
 if TYPE_CHECKING:
@@ -54,18 +55,26 @@ def track(place: tuple[Corner, ...]) -> float:
     return abs(left.y - right.y)
 
 
-def bar_table(place: tuple[Corner, ...]) -> Curve | None:
-    """The bar's force-travel-difference curve of an axle [m, N], or None.
+def bar_table(points: Sequence[Sequence[float]]) -> Curve:
+    """The bar's force against the travel difference [m, N] of a file's ``[s, F]`` pairs:
+    through [0, 0], never falling, both signs of s, with a point at 0.
 
     Parameters
     ----------
-    place : tuple of Corner
-        the axle's two corners (checked equal by the vehicle file's reader).
+    points : sequence of [s, F]
+        [m, N].
+
+    Raises
+    ------
+    ValueError
+        the rule broken.
     """
-    if len(place) != 2:
-        return None
-    points = place[0].suspension.anti_roll_bar_curve
-    return None if points is None else curves.bar_table(points, KEY)
+    return curves.passive_table(points, KEY, "both signs of the travel difference (< 0 and "
+                                "> 0)")
+
+
+def _points(place: tuple[Corner, ...]) -> list[list[float]] | None:
+    return place[0].suspension.anti_roll_bar_curve if len(place) == 2 else None
 
 
 class AntiRollBar(CurveKind):
@@ -75,13 +84,36 @@ class AntiRollBar(CurveKind):
     mount = "anti_roll_bar_curve"
     argument = "travel"
     keys = (KEY,)
+    files: ClassVar[Mapping[str, tuple[str, str]]] = {KEY: ("travel_difference", "force")}
+
+    def file_rules(self, data: dict[str, Any]) -> dict[str, Any]:
+        if data.get(KEY) is not None:
+            if "anti_roll_bar" in data:
+                raise ValueError(f"{KEY} replaces anti_roll_bar (the curve's tangent at 0 "
+                                 "times the track squared is the linear roll stiffness): "
+                                 "give one of them")
+            bar_table(data[KEY])
+        return data
+
+    def axle_values(self, place: tuple[Corner, ...]) -> dict[str, float]:
+        tables = [c.suspension.anti_roll_bar_curve for c in place]
+        if all(t is None for t in tables):
+            return {}
+        names = " and ".join(f"suspension.{c.name or 'quarter'}.{KEY}" for c in place)
+        if len(place) != 2:
+            raise ValueError(f"{names}: an anti-roll bar needs an axle with two wheels "
+                             "(model half-roll or full)")
+        if tables[0] != tables[1] or tables[0] is None:
+            raise ValueError(f"{names} differ: an anti-roll bar belongs to the axle")
+        return {"anti_roll_bar": curves.tangent(*bar_table(tables[0])) * track(place) ** 2}
 
     def present(self, place: tuple[Corner, ...]) -> bool:
-        return len(place) == 2 and place[0].suspension.anti_roll_bar_curve is not None
+        return _points(place) is not None
 
     def curve(self, place: tuple[Corner, ...]) -> Curve | None:
-        table = bar_table(place)
-        return None if table is None else curves.correction(*table, self.rate(place))
+        points = _points(place)
+        return None if points is None else curves.correction(*bar_table(points),
+                                                             self.rate(place))
 
     def rate(self, place: tuple[Corner, ...]) -> float:
         return place[0].suspension.anti_roll_bar / track(place) ** 2

@@ -8,7 +8,8 @@ simulation adds the curve beyond it each way, through the corner's ``nl.susp.<c>
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
@@ -51,6 +52,7 @@ class BumpStop(CurveKind):
     mount = "suspension_curve"
     argument = "travel"
     keys = ("travel_limit", "bump_stop_stiffness", "bump_stop_curve")
+    files: ClassVar[Mapping[str, tuple[str, str]]] = {"bump_stop_curve": ("deflection", "force")}
 
     def present(self, place: tuple[Corner, ...]) -> bool:
         return suspension(place).travel_limit is not None

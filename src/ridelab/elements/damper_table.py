@@ -1,7 +1,7 @@
 """Damper characteristics: the damper's force against the suspension's extension rate.
 
 Keys ``damper_curve`` [[m/s, N], ...], or the parametric ``damping_rebound`` /
-``damping_compression`` [N s/m] with blow-off knees (`ridelab.params.curves`); ``damping`` is
+``damping_compression`` [N s/m] with blow-off knees (`ridelab.elements.curves`); ``damping`` is
 the curve's tangent at rest, which the linear model carries; the simulation adds the rest
 through ``nl.susp.<c>.force``. Statistical linearisation keeps its residual (an asymmetric
 damper's rectified part, `ridelab.analysis.equivalent`).
@@ -9,9 +9,10 @@ damper's rectified part, `ridelab.analysis.equivalent`).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, ClassVar
 
-from ..params import curves
+from . import curves
 from ._suspension import added, suspension
 from .kind import Curve, CurveKind
 
@@ -29,6 +30,7 @@ class DamperTable(CurveKind):
     argument = "rate"
     keys = ("damper_curve", "damping_rebound", "damping_compression", "blowoff_rebound",
             "blowoff_compression", "damping_rebound_blowoff", "damping_compression_blowoff")
+    files: ClassVar[Mapping[str, tuple[str, str]]] = {"damper_curve": ("velocity", "force")}
     residual = True
 
     def curve(self, place: tuple[Corner, ...]) -> Curve | None:

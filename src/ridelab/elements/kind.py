@@ -1,6 +1,6 @@
 """What a nonlinear element kind states, and where its correction acts.
 
-A nonlinear element kind is a piecewise-linear *correction curve* (`ridelab.params.curves`)
+A nonlinear element kind is a piecewise-linear *correction curve* (`ridelab.elements.curves`)
 over one argument, applied by the simulation through a held force input of the model: its
 *mount*. A mount is an element of the model's catalogue (`ridelab.catalogue.ElementInfo`) of a
 mount kind (``suspension_curve``: the force ``nl.susp.<c>.force`` between a corner's body
@@ -16,13 +16,13 @@ plausibility scan (`reach`) and, for a mount of its own, how the model builder m
 (`add_axle_mount`). Its file keys are declared in `ridelab.params.schema` (pydantic), named
 in `keys`. The kernel needs nothing of a new curve kind: its rows and breakpoints join the
 ``CURVES`` group (`ridelab.simulation.packing`), and the engagement scan reads its idle
-interval off the curve (`ridelab.params.curves.idle_interval`).
+interval off the curve (`ridelab.elements.curves.idle_interval`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol
 
 import numpy as np
 
@@ -74,6 +74,8 @@ class CurveKind:
         which of the mount's ``reads`` it is a curve of (``travel``, ``rate``).
     keys : tuple of str
         its file keys (declared in `ridelab.params.schema`).
+    files : mapping of str to (str, str)
+        its curve keys that may name a CSV file, and the file's two columns.
     residual : bool
         statistical linearisation keeps its residual as an excitation (the dampers).
     """
@@ -82,7 +84,30 @@ class CurveKind:
     mount: str = "suspension_curve"
     argument: str = "travel"
     keys: tuple[str, ...] = ()
+    files: ClassVar[Mapping[str, tuple[str, str]]] = {}
     residual: bool = False
+
+    def file_rules(self, data: dict[str, Any]) -> dict[str, Any]:
+        """A ``[suspension]`` table's keys (merged from its layers) checked and completed by
+        this kind's rules before validation (default: unchanged); ValueError naming a rule.
+
+        Parameters
+        ----------
+        data : dict
+            the table's keys and values.
+        """
+        return data
+
+    def axle_values(self, place: tuple[Corner, ...]) -> dict[str, float]:
+        """Suspension values an axle's corners get from this kind's keys (default none);
+        ValueError naming a rule the two corners break.
+
+        Parameters
+        ----------
+        place : tuple of Corner
+            the corners at one axle position (one for a quarter or pitch half car).
+        """
+        return {}
 
     def present(self, place: tuple[Corner, ...]) -> bool:
         """Whether the place has this element (default: it has a curve).

@@ -7,9 +7,10 @@ the linear model carries; the simulation adds the rest through ``nl.susp.<c>.for
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, ClassVar
 
-from ..params import curves
+from . import curves
 from ._suspension import added, suspension
 from .kind import Curve, CurveKind
 
@@ -26,6 +27,7 @@ class SpringTable(CurveKind):
     mount = "suspension_curve"
     argument = "travel"
     keys = ("spring_curve",)
+    files: ClassVar[Mapping[str, tuple[str, str]]] = {"spring_curve": ("travel", "force")}
 
     def present(self, place: tuple[Corner, ...]) -> bool:
         return suspension(place).spring_curve is not None

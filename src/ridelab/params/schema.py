@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from . import curves
+from ..elements import CURVE_KINDS, curves
 
 if TYPE_CHECKING:
     from ..roads.enveloping import TandemCam
@@ -64,7 +64,7 @@ class SuspensionParams(_Section):
     lag], ``actuator_delay`` [s, dead time, e.g. of a pneumatic actuator],
     ``damper_time_constant`` [s, semi-active damper lag].
 
-    Nonlinear characteristics (`ridelab.params.curves`): ``damper_curve`` [[m/s, N], ...]
+    Nonlinear characteristics (`ridelab.elements.curves`): ``damper_curve`` [[m/s, N], ...]
     (force resisting the extension rate; rebound > 0, compression < 0; or a CSV file with
     columns ``velocity``, ``force``), or the parametric ``damping_rebound`` /
     ``damping_compression`` [N s/m] with optional blow-off knees ``blowoff_rebound`` /
@@ -81,11 +81,9 @@ class SuspensionParams(_Section):
     [[m/s, N], ...] (the soft and the firm characteristic; CSV columns ``velocity``,
     ``force``) instead of ``damping_min`` / ``damping_max``, which are then the least and the
     greatest of their force-per-rate ratios (the kernel's clip).
-    ``anti_roll_bar_curve`` [[m, N], ...] (per axle, `ridelab.elements.anti_roll_bar`): the
-    anti-roll bar's force at each wheel against the difference of the left and right travels
-    (through [0, 0], never falling, both signs; lash, a progressive rate; or a CSV file with
-    columns ``travel_difference``, ``force``); ``anti_roll_bar`` is then its tangent at 0 times
-    the track squared (not given).
+    ``anti_roll_bar_curve`` [[m, N], ...] (per axle): the anti-roll bar's force at each wheel
+    against the difference of the left and right travels; ``anti_roll_bar`` is then its
+    tangent at 0 times the track squared (`ridelab.elements.anti_roll_bar` has its rules).
     """
 
     stiffness: Positive
@@ -117,6 +115,17 @@ class SuspensionParams(_Section):
 
     @model_validator(mode="before")
     @classmethod
+    def _kind_rules(cls, data: Any) -> Any:
+        """The rules of the element kinds on their keys (`ridelab.elements`)."""
+        if not isinstance(data, dict):
+            return data
+        data = dict(data)
+        for kind in CURVE_KINDS:
+            data = kind.file_rules(data)
+        return data
+
+    @model_validator(mode="before")
+    @classmethod
     def _stiffness_from_curve(cls, data: Any) -> Any:
         """``stiffness`` of a spring curve is its tangent at the static position; the
         semi-active bounds of curves are their ratios' range."""
@@ -128,12 +137,6 @@ class SuspensionParams(_Section):
                 raise ValueError("spring_curve replaces stiffness (the curve's tangent at the "
                                  "static position is the linear rate): give one of them")
             data["stiffness"] = curves.tangent(*curves.spring_table(data["spring_curve"]))
-        if data.get("anti_roll_bar_curve") is not None:
-            if "anti_roll_bar" in data:
-                raise ValueError("anti_roll_bar_curve replaces anti_roll_bar (the curve's "
-                                 "tangent at 0 times the track squared is the linear roll "
-                                 "stiffness): give one of them")
-            curves.bar_table(data["anti_roll_bar_curve"])
         for side, pick in (("min", 0), ("max", 1)):
             key = f"damping_{side}_curve"
             if data.get(key) is not None and data.get("actuator") == "semi-active":

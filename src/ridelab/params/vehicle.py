@@ -20,8 +20,8 @@ from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
+from ..elements import CURVE_KINDS, curves
 from ..errors import InputError
-from . import curves
 from .passenger import ResolvedPassenger, resolve_passenger
 from .schema import (
     BodyParams,
@@ -188,13 +188,11 @@ def read_vehicle_file(path: str | Path) -> VehicleParams:
     return parse_vehicle(raw, where=str(p))
 
 
-#: curve keys that may name a CSV file (relative to the vehicle file), and its columns
-_CURVE_FILES = {"damper_curve": ("velocity", "force"),
-                "bump_stop_curve": ("deflection", "force"),
-                "spring_curve": ("travel", "force"),
+#: curve keys that may name a CSV file (relative to the vehicle file), and its columns: the
+#: element kinds' (`ridelab.elements`) and the semi-active damper's bounds
+_CURVE_FILES = {**{key: columns for kind in CURVE_KINDS for key, columns in kind.files.items()},
                 "damping_min_curve": ("velocity", "force"),
-                "damping_max_curve": ("velocity", "force"),
-                "anti_roll_bar_curve": ("travel_difference", "force")}
+                "damping_max_curve": ("velocity", "force")}
 
 
 def _read_curve_files(raw: dict[str, Any], folder: Path, where: str) -> None:
@@ -241,7 +239,7 @@ def parse_vehicle(raw: Mapping[str, Any], *, where: str = "vehicle") -> VehicleP
     _check_geometry_keys(raw.get("geometry", {}), model, where)
     _check_centres(body, geometry, model, where)
     _check_rollover(body, geometry, model, where)
-    corners = _bar_rates(_corners(raw, model, geometry, where), where)
+    corners = _axle_values(_corners(raw, model, geometry, where), where)
     _check_axles(corners, where)
     seat = _section(SeatParams, raw, "seat", where) if model == "quarter-seat" else None
     steering = _section(SteeringParams, raw, "steering", where) if "steering" in raw else None
@@ -470,35 +468,25 @@ def _check_axles(corners: tuple[Corner, ...], where: str) -> None:
                              "N m/rad): an anti-roll bar belongs to the axle", where=where)
 
 
-def _bar_rates(corners: tuple[Corner, ...], where: str) -> tuple[Corner, ...]:
-    """The corners with ``anti_roll_bar`` [N m/rad] from an ``anti_roll_bar_curve``: the
-    curve's tangent at 0 [N/m] times the axle's track squared (what the linear bar has)."""
-    given = [c for c in corners if c.suspension.anti_roll_bar_curve is not None]
-    if not given:
-        return corners
+def _axle_values(corners: tuple[Corner, ...], where: str) -> tuple[Corner, ...]:
+    """The corners with the suspension values the element kinds derive from an axle's keys
+    (`ridelab.elements.kind.CurveKind.axle_values`: an anti-roll bar's rate from its
+    curve)."""
     by_axle: dict[float, list[Corner]] = {}
     for c in corners:
         by_axle.setdefault(c.x, []).append(c)
-    rates: dict[str, float] = {}
+    values: dict[str, dict[str, float]] = {}
     for pair in by_axle.values():
-        tables = [c.suspension.anti_roll_bar_curve for c in pair]
-        if all(t is None for t in tables):
-            continue
-        names = " and ".join(f"suspension.{c.name or 'quarter'}.anti_roll_bar_curve"
-                             for c in pair)
-        if len(pair) != 2:
-            raise InputError(f"{names}: an anti-roll bar needs an axle with two wheels "
-                             "(model half-roll or full)", where=where)
-        if tables[0] != tables[1]:
-            raise InputError(f"{names} differ: an anti-roll bar belongs to the axle",
-                             where=where)
-        table = tables[0]
-        assert table is not None  # the two are equal and not both None
-        slope = curves.tangent(*curves.bar_table(table))
-        for c in pair:
-            rates[c.name] = slope * abs(pair[0].y - pair[1].y) ** 2
+        place = tuple(sorted(pair, key=lambda c: -c.y))
+        for kind in CURVE_KINDS:
+            try:
+                found = kind.axle_values(place)
+            except ValueError as exc:
+                raise InputError(str(exc), where=where) from None
+            for c in place:
+                values.setdefault(c.name, {}).update(found)
     return tuple(dataclasses.replace(c, suspension=c.suspension.model_copy(
-        update={"anti_roll_bar": rates[c.name]})) if c.name in rates else c for c in corners)
+        update=values[c.name])) if values.get(c.name) else c for c in corners)
 
 
 def _merge_layers(raw: Mapping[str, Any], section: str, names: tuple[str, ...],

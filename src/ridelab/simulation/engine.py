@@ -21,9 +21,9 @@ import scipy.linalg
 from .. import budget
 from .._version import __version__
 from ..budget import step_count
+from ..elements import curves
 from ..errors import ComputationError, InputError
 from ..linear import LinearModel, unknown_name
-from ..params import curves
 from ..params.vehicle import VehicleParams
 from ._pool import empty_history, return_when_collected
 from .discrete import Discretization, discretize, discretize_modal, warn_if_coarse

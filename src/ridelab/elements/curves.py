@@ -25,13 +25,13 @@ import numpy as np
 
 __all__ = [
     "MAX_POINTS",
-    "bar_table",
     "check_passive",
     "correction",
     "damper_table",
     "idle_interval",
     "padded",
     "parametric_damper",
+    "passive_table",
     "read_curve_csv",
     "secant_range",
     "spring_table",
@@ -84,19 +84,29 @@ def check_passive(x: np.ndarray, f: np.ndarray, key: str) -> None:
 def damper_table(points: Sequence[Sequence[float]], key: str = "damper_curve"
                  ) -> tuple[np.ndarray, np.ndarray]:
     """A damper's force-velocity curve [m/s, N], checked passive, with a point at 0."""
-    return _passive(points, key, "both compression (< 0) and rebound (> 0)")
+    return passive_table(points, key, "both compression (< 0) and rebound (> 0)")
 
 
-def bar_table(points: Sequence[Sequence[float]], key: str = "anti_roll_bar_curve"
-              ) -> tuple[np.ndarray, np.ndarray]:
-    """An anti-roll bar's force against the travel difference [m, N], checked passive, with
-    a point at 0."""
-    return _passive(points, key, "both signs of the travel difference (< 0 and > 0)")
+def passive_table(points: Sequence[Sequence[float]], key: str, span: str
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """A table of ``[x, F]`` pairs through [0, 0], spanning both signs of its argument,
+    checked passive (`check_passive`), with a point at 0 [argument unit, N].
 
+    Parameters
+    ----------
+    points : sequence of [x, F]
+        the table, as the vehicle file gives it.
+    key : str
+        its file key (for the messages).
+    span : str
+        what both signs of the argument are, for the message (``both compression (< 0) and
+        rebound (> 0)``).
 
-def _passive(points: Sequence[Sequence[float]], key: str, span: str
-             ) -> tuple[np.ndarray, np.ndarray]:
-    """A table through [0, 0] spanning both signs of its argument, checked passive."""
+    Raises
+    ------
+    ValueError
+        the rule broken.
+    """
     x, f = _table(points, key)
     if x[0] > 0.0 or x[-1] < 0.0:
         raise ValueError(f"{key} must span {span}")
