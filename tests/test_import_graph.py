@@ -6,11 +6,19 @@ function-local import only hides a cycle, it does not remove it), except the imp
 ``if TYPE_CHECKING:`` (never run). Function-local imports are allowed to close a cycle only in
 the command line (``ridelab/cli/``, which loads the library lazily by design) and in
 ``ridelab/_lazy.py``.
+
+The same holds one level up: the packages and top-level modules directly below ``ridelab``
+(``ridelab.simulation``, ``ridelab.linear``, ...) import each other without a cycle, so each
+package sits on the ones below it (the command line, which reaches every package lazily,
+excepted). A cycle of packages through modules that do not form a cycle themselves still
+ties the packages together: ``simulation`` running a controller that ``controllers`` build
+on the simulation's own hook, or a model's summary calling an analysis of that model.
 """
 
 from __future__ import annotations
 
 import ast
+import itertools
 from pathlib import Path
 
 import ridelab
@@ -163,6 +171,24 @@ def _allowed(graph: dict[str, dict[str, bool]]) -> dict[str, dict[str, bool]]:
             for v, edges in graph.items()}
 
 
+def package_graph(graph: dict[str, dict[str, bool]]
+                  ) -> tuple[dict[str, dict[str, bool]], dict[tuple[str, str], list[str]]]:
+    """The graph of the packages and top-level modules below ``ridelab`` (``ridelab`` itself
+    one of them), and for each edge between two of them the module imports behind it."""
+    def package(module: str) -> str:
+        return ".".join(module.split(".")[:2])
+
+    packages: dict[str, dict[str, bool]] = {package(v): {} for v in graph}
+    behind: dict[tuple[str, str], list[str]] = {}
+    for v, edges in graph.items():
+        for w, top in edges.items():
+            a, b = package(v), package(w)
+            if a != b:
+                packages[a][b] = packages[a].get(b, False) or top
+                behind.setdefault((a, b), []).append(f"{v} -> {w}")
+    return packages, behind
+
+
 def test_the_graph_sees_module_and_function_imports():
     graph = import_graph()
     assert graph["ridelab.simulation.engine"]["ridelab.simulation.kernel"] is True
@@ -175,3 +201,27 @@ def test_the_graph_sees_module_and_function_imports():
 def test_no_import_cycles():
     cycles = _cycles(_allowed(import_graph()))
     assert not cycles, "import cycles:\n" + "\n".join(" -> ".join(c) for c in cycles)
+
+
+def test_the_package_graph_collapses_modules_into_their_packages():
+    modules = {"ridelab.a.x": {"ridelab.b.y": False}, "ridelab.b.y": {"ridelab.c": True},
+               "ridelab.c": {"ridelab.a.z": True}, "ridelab.a.z": {}}
+    packages, behind = package_graph(modules)
+    assert packages == {"ridelab.a": {"ridelab.b": False}, "ridelab.b": {"ridelab.c": True},
+                        "ridelab.c": {"ridelab.a": True}}
+    assert behind[("ridelab.c", "ridelab.a")] == ["ridelab.c -> ridelab.a.z"]
+    assert _cycles(packages) == [["ridelab.a", "ridelab.b", "ridelab.c", "ridelab.a"]]
+    assert not _cycles(modules)  # no cycle of modules: the packages' cycle is what fails
+
+
+def test_no_package_cycles():
+    packages, behind = package_graph(_allowed(import_graph()))
+    packages = {v: {w: t for w, t in e.items() if w != "ridelab.cli"}
+                for v, e in packages.items() if v != "ridelab.cli"}
+    cycles = _cycles(packages)
+    lines = []
+    for cycle in cycles:
+        lines.append(" -> ".join(cycle))
+        lines += [f"    {edge}" for a, b in itertools.pairwise(cycle)
+                  for edge in behind[(a, b)]]
+    assert not cycles, "package import cycles:\n" + "\n".join(lines)

@@ -9,6 +9,7 @@ import scipy.signal
 from numpy.testing import assert_allclose
 
 import ridelab
+from ridelab.hook import pack_linear
 from ridelab.roads import parse_road
 from ridelab.simulation import (
     KernelController,
@@ -18,7 +19,6 @@ from ridelab.simulation import (
     simulate_inputs,
     time_grid,
 )
-from ridelab.simulation.hook import pack_linear
 from ridelab.simulation.laws import LAW_LINEAR
 from ridelab.units import G
 from vehicles import preset_dict, vehicle_from

@@ -45,7 +45,7 @@ def test_modes_needs_no_compiler_or_plotting():
 def test_presets_and_budget_refusals_load_no_compiler():
     """``presets`` lists the controller families and a run over the memory budget is refused
     before the kernels load: neither needs numba (the law kinds live in
-    `ridelab.simulation.law_kinds`, the step and byte counts in `ridelab.budget`)."""
+    `ridelab.law_kinds`, the step and byte counts in `ridelab.budget`)."""
     listing = ("import contextlib, io\nfrom ridelab.cli import main\n"
                "with contextlib.redirect_stdout(io.StringIO()):\n    main(['presets'])")
     assert _loaded_after(listing) == set()

@@ -121,9 +121,9 @@ class LinearModel:
         if self.assembly is None:
             return ""
         try:
-            from .analysis import modes
+            from .network.modes import network_modes
 
-            found = modes(self)
+            found = network_modes(self)
         except Exception:  # a summary must never fail
             return ""
         if not found:
@@ -146,9 +146,9 @@ class LinearModel:
         out = key_values(f"LinearModel {self.name}", items)
         if self.assembly is not None:
             try:
-                from .analysis import modes
+                from .network.modes import network_modes
 
-                out += html_table([m.to_dict() for m in modes(self)], caption="modes")
+                out += html_table([m.to_dict() for m in network_modes(self)], caption="modes")
             except Exception:  # a summary must never fail
                 pass
         return out

@@ -14,8 +14,8 @@ from numpy.testing import assert_allclose
 import ridelab
 from ridelab.controllers.mpc import MPC, design_mpc
 from ridelab.errors import InputError
-from ridelab.simulation.hook import KernelController, pack_linear
-from ridelab.simulation.law_kinds import LAW_LINEAR
+from ridelab.hook import KernelController, pack_linear
+from ridelab.law_kinds import LAW_LINEAR
 
 pytest.importorskip("osqp")
 

@@ -11,8 +11,8 @@ from numpy.testing import assert_allclose
 import ridelab
 from ridelab.controllers.sliding import FAMILY, design_smc, pismc_gains, quarter_car
 from ridelab.errors import ComputationError, InputError
+from ridelab.hook import pack_linear
 from ridelab.simulation import KernelController
-from ridelab.simulation.hook import pack_linear
 from ridelab.simulation.laws import LAW_LINEAR
 
 from .helpers import BUMP, RANDOM, assert_bounded

@@ -1,7 +1,7 @@
 """The linear model an analysis works on: a `LinearModel` as given, a `Vehicle`'s own.
 
-By its attributes, not its class: `ridelab.linear` imports the modes for its summary, so this
-module (which the modes use) must not import `ridelab.linear` or `ridelab.vehicle`.
+By its attributes, not its class: a model is anything with the matrices and names of a
+`LinearModel`, a vehicle anything with a ``linear_model()``.
 """
 
 from __future__ import annotations

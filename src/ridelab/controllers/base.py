@@ -16,8 +16,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import InputError
-from ..simulation.hook import Controller, KernelController, discretise_linear, pack_linear
-from ..simulation.law_kinds import LAW_LINEAR
+from ..hook import Controller, KernelController, discretise_linear, pack_linear
+from ..law_kinds import LAW_LINEAR
 
 if TYPE_CHECKING:
     from ..linear import LinearModel
@@ -155,7 +155,7 @@ class LinearController:
 
     def kernel_form(self, model: LinearModel, dt: float) -> KernelController:
         """The discrete linear law the kernel runs: the ramp-invariant equivalent at the
-        sample time (`ridelab.simulation.hook`), or at ``dt`` when `sample_time` is None.
+        sample time (`ridelab.hook`), or at ``dt`` when `sample_time` is None.
 
         Parameters
         ----------

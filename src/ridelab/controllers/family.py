@@ -4,7 +4,7 @@ Every family of the controller-spec grammar (`ridelab.controllers.spec`) is a `F
 in its own module as ``FAMILY = {name: Family(...)}`` (the linear ones in `spec`, the others in
 ``attitude``, ``preview``, ``semiactive``, ``pid``, ``sliding``, ``fuzzy``); the registry
 `ridelab.controllers.spec.FAMILIES` collects them. What a family builds is a
-`ridelab.simulation.hook.Controller`. `Option` declares one key with its parser; `typed_option`
+`ridelab.hook.Controller`. `Option` declares one key with its parser; `typed_option`
 derives the parser from the default's type. `Family.from_spec` builds a controller from text or
 typed values, as the parser does.
 """
@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from ..errors import InputError
-from ..simulation.hook import Controller
+from ..hook import Controller
 
 if TYPE_CHECKING:
     from ..linear import LinearModel

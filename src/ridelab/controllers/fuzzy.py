@@ -53,9 +53,9 @@ import numpy as np
 import scipy.linalg
 
 from ..errors import ComputationError, InputError
+from ..hook import KernelController
+from ..law_kinds import FZ_HEAD, LAW_FUZZY
 from ..linear import LinearModel
-from ..simulation.hook import KernelController
-from ..simulation.law_kinds import FZ_HEAD, LAW_FUZZY
 from ..vehicle import Vehicle
 from .base import DEFAULT_SAMPLE_TIME
 from .family import Family, typed_option

@@ -288,8 +288,8 @@ class MPC:
         dt : float
             the simulation step [s].
         """
-        from ..simulation.hook import KernelController, pack_linear
-        from ..simulation.law_kinds import LAW_LINEAR
+        from ..hook import KernelController, pack_linear
+        from ..law_kinds import LAW_LINEAR
 
         nu = len(self.commands)
         # u = xc: the state holds the command; the stepped runner sets it at every sample

@@ -34,10 +34,10 @@ from typing import Any, Literal
 import numpy as np
 
 from ..errors import InputError
+from ..hook import KernelController
+from ..law_kinds import HEADER
 from ..linear import LinearModel
 from ..params.schema import SuspensionParams
-from ..simulation.hook import KernelController
-from ..simulation.law_kinds import HEADER
 from ..vehicle import Vehicle
 from .family import Family, Option
 

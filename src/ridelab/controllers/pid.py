@@ -27,9 +27,9 @@ from typing import Literal
 import numpy as np
 
 from ..errors import InputError
+from ..hook import KernelController
+from ..law_kinds import AW_BACK, AW_CLAMP, AW_NONE, LAW_PID, PID_STATES
 from ..linear import LinearModel
-from ..simulation.hook import KernelController
-from ..simulation.law_kinds import AW_BACK, AW_CLAMP, AW_NONE, LAW_PID, PID_STATES
 from ..vehicle import Vehicle
 from .base import DEFAULT_SAMPLE_TIME
 from .family import Family, typed_option

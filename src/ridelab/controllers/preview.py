@@ -274,8 +274,8 @@ class PreviewDesign:
     # -- the controller -----------------------------------------------------------------------
     def kernel_controller(self) -> Any:
         """The controller in the simulation kernel's form (a discrete linear law)."""
-        from ..simulation.hook import KernelController, pack_linear
-        from ..simulation.law_kinds import LAW_LINEAR
+        from ..hook import KernelController, pack_linear
+        from ..law_kinds import LAW_LINEAR
 
         Ad, Bd, Cd, Dd, measurements = self.discrete_matrices()
         return KernelController(self.name, measurements, self.commands, self.sample_time,

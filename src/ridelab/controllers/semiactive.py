@@ -39,9 +39,9 @@ import numpy as np
 
 from ..elements.curves import padded
 from ..errors import InputError
+from ..hook import KernelController
+from ..law_kinds import LAW_SEMIACTIVE, SA_CONTINUOUS, SA_ON_OFF
 from ..linear import LinearModel
-from ..simulation.hook import KernelController
-from ..simulation.law_kinds import LAW_SEMIACTIVE, SA_CONTINUOUS, SA_ON_OFF
 from ..vehicle import Vehicle
 from .base import DEFAULT_SAMPLE_TIME
 from .family import Family, Option, typed_option

@@ -44,10 +44,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ComputationError, InputError
+from ..hook import KernelController
+from ..law_kinds import LAW_SMC
 from ..linear import LinearModel
 from ..network import Network
-from ..simulation.hook import KernelController
-from ..simulation.law_kinds import LAW_SMC
 from ..vehicle import Vehicle
 from .base import DEFAULT_SAMPLE_TIME
 from .family import Family, typed_option

@@ -31,8 +31,8 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, cast
 
 from ..errors import InputError
+from ..hook import Controller
 from ..linear import LinearModel
-from ..simulation.hook import Controller
 from . import active_skyhook, attitude, fuzzy, mpc, pid, preview, semiactive, sliding
 from .base import DEFAULT_SAMPLE_TIME, LinearController, passive
 from .family import BOOLEANS, Family, Option, fraction, positive, quarter_outputs, weight

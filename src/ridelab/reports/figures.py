@@ -157,7 +157,7 @@ def plot_trade_off(sweep: SweepResult, x: str, y: str, path: str | os.PathLike[s
         ``x`` or ``y`` is not an objective of the sweep.
     """
     from ..linear import unknown_name
-    from ..sweep.pareto import pareto_front
+    from ..pareto import pareto_front
 
     for name in (x, y):
         if name not in sweep.objectives:

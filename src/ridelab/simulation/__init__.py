@@ -14,11 +14,11 @@ from ._cache import refresh_kernel_cache
 refresh_kernel_cache()  # before the kernels load their cache
 
 if TYPE_CHECKING:
+    from ..hook import KernelController
     from .batch import BatchResult, Variant, simulate_batch
     from .discrete import StepSizeWarning, discretize
     from .engine import simulate_inputs, time_grid
     from .grip import GripLoss, grip_lost_to_roughness
-    from .hook import KernelController
     from .result import SimResult
     from .run import simulate, vehicle_wheels
 
@@ -27,7 +27,7 @@ __getattr__, __dir__ = lazy_exports(__name__, {
     ".grip": ("GripLoss", "grip_lost_to_roughness"),
     ".discrete": ("StepSizeWarning", "discretize"),
     ".engine": ("simulate_inputs", "time_grid"),
-    ".hook": ("KernelController",),
+    "ridelab.hook": ("KernelController",),
     ".result": ("SimResult",),
     ".run": ("simulate", "vehicle_wheels"),
 })

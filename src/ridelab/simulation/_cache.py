@@ -16,7 +16,7 @@ from pathlib import Path
 
 __all__ = ["kernel_cache_folder", "kernel_digest", "refresh_kernel_cache"]
 
-_SOURCES = ("kernel.py", "laws.py", "law_kinds.py", "batch.py", "linear_kernel.py",
+_SOURCES = ("kernel.py", "laws.py", "../law_kinds.py", "batch.py", "linear_kernel.py",
             "signals.py", "packing.py", "../roads/_sampling.py")
 
 

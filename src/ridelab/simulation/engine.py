@@ -23,13 +23,13 @@ from .._version import __version__
 from ..budget import step_count
 from ..elements import curves
 from ..errors import ComputationError, InputError
+from ..hook import as_kernel_controller
+from ..law_kinds import LAW_LINEAR
 from ..linear import LinearModel, unknown_name
 from ..params.vehicle import VehicleParams
 from ._pool import empty_history, return_when_collected
 from .discrete import Discretization, discretize, discretize_modal, warn_if_coarse
-from .hook import as_kernel_controller
 from .kernel import ACT_SEMI, run
-from .law_kinds import LAW_LINEAR
 from .linear_kernel import groups_of, linear_history, run_linear
 from .packing import (
     CORRECTIONS,

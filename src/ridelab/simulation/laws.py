@@ -18,7 +18,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .law_kinds import (
+from ..law_kinds import (
     AW_BACK,
     AW_CLAMP,
     FZ_HEAD,

@@ -29,9 +29,9 @@ from numba.extending import overload
 from ..catalogue import Signal, describe, signal_name
 from ..elements import MOUNTS, lift_off, placed_curves
 from ..errors import InputError
+from ..hook import KernelController
 from ..linear import LinearModel
 from ..params.vehicle import Corner
-from .hook import KernelController
 from .kernel import ACT_FORCE, ACT_SEMI, ACT_VELOCITY
 
 __all__ = [

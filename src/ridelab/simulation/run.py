@@ -11,13 +11,13 @@ import numpy as np
 
 from ..budget import step_bytes
 from ..errors import InputError
+from ..hook import Controller
 from ..roads import Road, parse_road
 from ..roads.enveloping import enveloped_inputs
 from ..roads.wheels import SpeedProfile, cached_wheel_inputs
 from ..units import parse_quantity
 from ..vehicle import Vehicle, track_width, vehicle_wheels
 from .engine import simulate_inputs, time_grid
-from .hook import Controller
 from .result import SimResult
 from .sensors import Sensors, look_ahead, parse_sensors
 

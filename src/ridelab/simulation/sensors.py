@@ -248,7 +248,7 @@ def equip(model: LinearModel, controller: Any, exogenous: Mapping[str, np.ndarra
         with the ``road.*.ahead`` and ``sensor.*`` inputs and outputs added, and the
         controller reading ``sensor.<m>`` for each noisy measurement ``m``.
     """
-    from .hook import KernelController
+    from ..hook import KernelController
 
     measurements = getattr(controller, "measurements", ())
     if not isinstance(controller, KernelController) or not measurements:

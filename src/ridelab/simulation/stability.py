@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import ComputationError
-from .hook import KernelController
+from ..hook import KernelController
 from .kernel import ACT_SEMI
 from .laws import LAW_FUZZY, LAW_LINEAR, LAW_PASSIVE, LAW_SEMIACTIVE, step
 

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ..sweep.pareto import pareto_front
+from ..pareto import pareto_front
 from .plan import StudyPlan
 
 __all__ = ["robust_columns", "summarise"]

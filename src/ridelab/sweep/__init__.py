@@ -8,8 +8,8 @@ every objective.
 
 from __future__ import annotations
 
+from ..pareto import pareto_front
 from .grid import MAX_DESIGNS, design_grid, parse_values
-from .pareto import pareto_front
 from .run import SweepResult, sweep_report, sweep_rms
 from .tune import TuneResult, parse_limit, tune
 

@@ -15,9 +15,9 @@ import numpy as np
 from ..analysis import covariance_rms, spectral_rms
 from ..errors import InputError, RidelabError
 from ..linear import LinearModel, unknown_name
+from ..pareto import pareto_front
 from ..vehicle import Vehicle
 from .grid import design_grid
-from .pareto import pareto_front
 
 __all__ = ["SweepResult", "sweep_report", "sweep_rms"]
 

@@ -25,11 +25,11 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 
-from ..errors import InputError
+from .errors import InputError
 from .law_kinds import LAW_LINEAR, LAW_PASSIVE
 
 if TYPE_CHECKING:
-    from ..linear import LinearModel
+    from .linear import LinearModel
 
 __all__ = ["Controller", "KernelController", "as_kernel_controller", "discretise_linear",
            "pack_linear", "passive_kernel"]
@@ -99,7 +99,7 @@ class KernelController:
     sample_time : float
         [s], a multiple of the simulation step.
     law : int
-        the law's kind in `ridelab.simulation.law_kinds` (``LAW_PASSIVE``, ``LAW_LINEAR``, ...).
+        the law's kind in `ridelab.law_kinds` (``LAW_PASSIVE``, ``LAW_LINEAR``, ...).
     params : ndarray
         the law's parameters, packed [SI, as the law's kind reads them].
     state0 : ndarray
@@ -133,7 +133,15 @@ class KernelController:
 
 
 def pack_linear(Ad: np.ndarray, Bd: np.ndarray, Cd: np.ndarray, Dd: np.ndarray) -> np.ndarray:
-    """Pack discrete controller matrices for `ridelab.simulation.laws.linear_step`."""
+    """Pack discrete controller matrices for `ridelab.simulation.laws.linear_step`:
+    ``xc[k+1] = Ad xc[k] + Bd y[k]``, ``u[k] = Cd xc[k] + Dd y[k]``.
+
+    Parameters
+    ----------
+    Ad, Bd, Cd, Dd : ndarray
+        the discrete controller's matrices [the units of its states, measurements and
+        commands].
+    """
     nc, ny, nu = Ad.shape[0], Bd.shape[1], Cd.shape[0]
     return np.concatenate([[nc, ny, nu], Ad.ravel(), Bd.ravel(), Cd.ravel(), Dd.ravel()])
 
@@ -152,6 +160,15 @@ def passive_kernel(dt: float) -> KernelController:
 def as_kernel_controller(controller: Controller | str | None, model: LinearModel,
                          dt: float) -> KernelController:
     """The kernel's form of ``None``/``"passive"`` or any `Controller`.
+
+    Parameters
+    ----------
+    controller : Controller, str or None
+        a controller, or ``None``/``"passive"`` for none.
+    model : LinearModel
+        the simulated model.
+    dt : float
+        the simulation step [s].
 
     Raises
     ------
@@ -176,6 +193,20 @@ def discretise_linear(name: str, A: np.ndarray, B: np.ndarray, C: np.ndarray, D:
                       sample_time: float) -> KernelController:
     """A continuous linear controller ``xc' = A xc + B y``, ``u = C xc + D y`` as the kernel's
     discrete linear law at ``sample_time`` [s] (ramp-invariant equivalent, module docstring).
+
+    Parameters
+    ----------
+    name : str
+        the controller's name.
+    A, B, C, D : ndarray
+        the continuous controller's matrices [the units of its states, measurements and
+        commands; per second for ``A`` and ``B``].
+    measurements : tuple of str
+        the model outputs it reads (``y``), in order.
+    commands : tuple of str
+        the actuator inputs it drives (``u``), in order.
+    sample_time : float
+        [s].
     """
     A, B, C, D = (np.atleast_2d(np.asarray(m, float)) for m in (A, B, C, D))
     nc = A.shape[0] if A.size else 0
