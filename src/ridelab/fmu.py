@@ -33,13 +33,17 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from .catalogue import EXOGENOUS_PARTS
 from .errors import ComputationError, InputError
 from .linear import LinearModel
 
 __all__ = ["EXOGENOUS_PREFIXES", "FmuModel", "build_fmu_model", "export_fmu"]
 
-EXOGENOUS_PREFIXES = ("road.", "load.")
-"""Inputs known in advance (first-order hold); the others (actuators) are held over a step."""
+EXOGENOUS_PREFIXES = tuple(f"{part}." for part in EXOGENOUS_PARTS if part != "sensor")
+"""Inputs known in advance (first-order hold): ``("road.", "load.")``, the exogenous parts of
+`ridelab.catalogue.EXOGENOUS_PARTS` a vehicle's linear model has (sensor noise is an input a
+simulation adds). The others (actuators) are held over a step. `FmuModel` splits a model's
+inputs by its catalogue (`ridelab.catalogue.Catalogue.exogenous`), as a simulation does."""
 
 
 class FmuModel:
@@ -64,8 +68,9 @@ class FmuModel:
 
         self.model = model
         self.dt = dt
-        self.exogenous = tuple(u for u in model.inputs if u.startswith(EXOGENOUS_PREFIXES))
-        self.held = tuple(u for u in model.inputs if not u.startswith(EXOGENOUS_PREFIXES))
+        known = set(model.catalogue.exogenous())
+        self.exogenous = tuple(u for u in model.inputs if u in known)
+        self.held = tuple(u for u in model.inputs if u not in known)
         self.outputs = tuple(outputs)
         ie = [model.input_index(u) for u in self.exogenous]
         ih = [model.input_index(u) for u in self.held]

@@ -434,7 +434,7 @@ def design_mpc(car: Any, *, horizon: int = 20, sample_time: float = 5e-3,
     d = design_preview(model, speed=speed, wheelbase=_wheelbase(car), weights=weights,
                        force_weight=force_weight, sample_time=sample_time, preview=False,
                        name=name)
-    travels = tuple(y for y in model.outputs if y.startswith("susp.") and y.endswith("travel"))
+    travels = model.catalogue.names("susp.travel", kind="output")
     mpc = MPC(model, d.Phi, d.Gu, d.Gr, d.Kx, horizon, sample_time, F, dF,
               T if np.isfinite(T) else 1e3, preview, d.commands, travels, d.equilibrium.Pi,
               d.equilibrium.roads, margin, name)

@@ -34,7 +34,7 @@ Specs (``kind:key=value,...``; accelerations accept ``g``, angles ``deg``, times
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -114,7 +114,28 @@ class ManeuverInputs:
         return {"load.ax": self.ax, "load.ay": self.ay}
 
 
-def _parse(spec: str) -> tuple[str, dict[str, float | None]]:
+@dataclass(frozen=True)
+class _Spec:
+    """A parsed manoeuvre spec: its kind and each of its keys' values [SI units], defaults
+    filled in (None for a key without a default that was not given)."""
+
+    kind: str
+    values: Mapping[str, float | None]
+
+    def __getitem__(self, key: str) -> float:
+        """A key's value, which the spec or the key's default gives [SI units]."""
+        value = self.values[key]
+        if value is None:
+            raise InputError(f"{self.kind} needs {key}=..", where="maneuver")
+        return value
+
+    def given(self, key: str) -> float | None:
+        """The value of a key without a default (``hold``, ``angle``, ``ay``), or None when
+        the spec does not give it [SI units]."""
+        return self.values.get(key)
+
+
+def _parse(spec: str) -> _Spec:
     kind, _, rest = spec.strip().partition(":")
     if kind not in _KEYS:
         raise InputError(f"unknown manoeuvre {kind!r} in {spec!r} (manoeuvres: "
@@ -128,14 +149,15 @@ def _parse(spec: str) -> tuple[str, dict[str, float | None]]:
                              f"{', '.join(keys)} (key=value)", where="maneuver")
         qty = keys[key][0]
         if qty == "number":
-            values[key] = _number(text, key)
+            value = _number(text, key)
         elif qty == "torque":
-            values[key] = _signed(text, key)
+            value = _signed(text, key)
         else:
-            values[key] = parse_quantity(text, "angle" if qty == "wheel" else qty,
-                                         name=f"maneuver {key}")
-        _check_range(key, qty, values[key], spec)
-    return kind, values
+            value = parse_quantity(text, "angle" if qty == "wheel" else qty,
+                                   name=f"maneuver {key}")
+        _check_range(key, qty, value, spec)
+        values[key] = value
+    return _Spec(kind, values)
 
 
 #: quantity -> (lowest, highest) accepted magnitude
@@ -184,10 +206,13 @@ def _onset(t: np.ndarray, start: float, ramp: float) -> np.ndarray:
     return 0.5 * (1.0 - np.cos(np.pi * u))
 
 
-def _window(t: np.ndarray, v: dict, value: float) -> np.ndarray:
-    out = value * _onset(t, v["start"], v["ramp"])
-    if v.get("hold") is not None:
-        out = out * (1.0 - _onset(t, v["start"] + v["ramp"] + v["hold"], v["ramp"]))
+def _window(t: np.ndarray, start: float, ramp: float, value: float,
+            hold: float | None = None) -> np.ndarray:
+    """``value`` from ``start`` (a half-cosine onset over ``ramp``), back to 0 the same way
+    after ``hold`` when one is given [s]."""
+    out = value * _onset(t, start, ramp)
+    if hold is not None:
+        out = out * (1.0 - _onset(t, start + ramp + hold, ramp))
     return out
 
 
@@ -221,7 +246,7 @@ def _lane_change_path(offset: float) -> Callable[[np.ndarray], np.ndarray]:
     return y
 
 
-def _lateral_from_path(t: np.ndarray, speed: float, v: dict) -> np.ndarray:
+def _lateral_from_path(t: np.ndarray, speed: float, v: _Spec) -> np.ndarray:
     x = speed * np.clip(t - v["start"], 0.0, None)
     y = _lane_change_path(v["offset"])(x)
     dt = t[1] - t[0]
@@ -261,7 +286,8 @@ def maneuver_inputs(spec: str, time: np.ndarray, *, speed: float,
         unknown manoeuvre or key, accelerations beyond grip, a steering manoeuvre without the
         chassis data it needs.
     """
-    kind, v = _parse(spec)
+    v = _parse(spec)
+    kind = v.kind
     if kind in DRIVER_KINDS:
         raise InputError(f"{kind!r} is the driver's input through the steering mechanism: "
                          "run it with ridelab.simulate (it needs the vehicle)",
@@ -276,16 +302,16 @@ def maneuver_inputs(spec: str, time: np.ndarray, *, speed: float,
         if (kind == "brake") != (v["ax"] < 0):
             raise InputError(f"{kind} needs ax {'< 0' if kind == 'brake' else '> 0'}, got "
                              f"{v['ax']:g} m/s^2", where="maneuver")
-        ax = _window(t, v, v["ax"])
-    elif kind == "step-steer" and v["ay"] is not None:
-        ay = _window(t, {**v, "hold": None}, v["ay"])
+        ax = _window(t, v["start"], v["ramp"], v["ax"], v.given("hold"))
+    elif kind == "step-steer" and (steady := v.given("ay")) is not None:
+        ay = _window(t, v["start"], v["ramp"], steady)
     elif kind in ("step-steer", "sine-steer"):
         ay = _steered(kind, t, v, speed, geom)
     elif kind == "lane-change":
         ay = _lateral_from_path(t, speed, v)
     else:  # brake-in-turn
-        ay = _window(t, {**v, "hold": None}, v["ay"])
-        ax = _window(t, {"start": v["brake"], "ramp": v["ramp"], "hold": None}, v["ax"])
+        ay = _window(t, v["start"], v["ramp"], v["ay"])
+        ax = _window(t, v["brake"], v["ramp"], v["ax"])
     v_t, ax = _speed(t, ax, speed)
     if kind == "brake-in-turn":  # the radius v0^2 / ay held while braking: a_y = v^2 / R
         ay = ay * (v_t / speed) ** 2
@@ -296,12 +322,12 @@ def maneuver_inputs(spec: str, time: np.ndarray, *, speed: float,
     return ManeuverInputs(spec, ax, ay, v_t)
 
 
-def _steered(kind: str, t: np.ndarray, v: dict, speed: float,
+def _steered(kind: str, t: np.ndarray, v: _Spec, speed: float,
              geom: ChassisGeometry | None) -> np.ndarray:
     if geom is None:
         raise InputError(f"{kind} with a wheel angle needs a full car (single-track model)",
                          where="maneuver")
-    if v["angle"] is None:
+    if v.given("angle") is None:
         raise InputError(f"{kind} needs angle=.. (wheel angle) or ay=..", where="maneuver")
     if kind == "step-steer":
         delta = v["angle"] * _onset(t, v["start"], v["ramp"])
@@ -343,15 +369,16 @@ def driver_speed(spec: str, time: np.ndarray, speed: float | np.ndarray
         ``ax`` with a speed that is not one constant, a speed that reaches zero (the road
         plane's slip angles need ``v > 0``).
     """
-    kind, v = _parse(spec)
+    v = _parse(spec)
+    kind = v.kind
     t = np.asarray(time, dtype=float)
     given = np.broadcast_to(np.asarray(speed, dtype=float), t.shape).astype(float)
-    ax_value = float(v.get("ax") or 0.0)
+    ax_value = float(v.given("ax") or 0.0)
     if ax_value:
         if np.ptp(given) > 0.0:
             raise InputError(f"{kind} with ax=.. sets the speed profile itself: give a constant "
                              "initial speed", where="speed")
-        ax = _window(t, {"start": v["ax_start"], "ramp": v["ax_ramp"]}, ax_value)
+        ax = _window(t, v["ax_start"], v["ax_ramp"], ax_value)
         vel = given[0] + np.concatenate(([0.0], np.cumsum(0.5 * (ax[1:] + ax[:-1])
                                                           * np.diff(t))))
     else:
@@ -399,7 +426,8 @@ def driver_input(spec: str, time: np.ndarray, *, speed: float | np.ndarray,
     from .road_plane import DriverInput
     from .steering import understeer_gradient
 
-    kind, v = _parse(spec)
+    v = _parse(spec)
+    kind = v.kind
     if kind not in DRIVER_KINDS:
         raise InputError(f"{kind!r} is not a driver manoeuvre ({', '.join(DRIVER_KINDS)})",
                          where="maneuver")
@@ -409,14 +437,14 @@ def driver_input(spec: str, time: np.ndarray, *, speed: float | np.ndarray,
         raise InputError(f"manoeuvre {kind!r} needs a speed > 0 (got {float(np.min(vel)):g} "
                          "m/s)", where="maneuver")
     if kind == "steer-step":
-        angle = v["angle"]
-        if (angle is None) == (v["ay"] is None):
+        angle, ay = v.given("angle"), v.given("ay")
+        if (angle is None) == (ay is None):
             raise InputError("steer-step needs angle=.. (steering-wheel angle) or ay=.., "
                              "one of them", where="maneuver")
-        if angle is None:  # at the speed the step starts at
-            v0 = float(np.interp(float(v["start"] or 0.0), t, vel))
-            angle = ratio * (geom.wheelbase + understeer_gradient(geom) * v0**2) * v["ay"] \
-                / v0**2
+        if angle is None:  # ay given: the angle at the speed the step starts at
+            v0 = float(np.interp(v["start"], t, vel))
+            angle = ratio * (geom.wheelbase + understeer_gradient(geom) * v0**2) * \
+                v["ay"] / v0**2
         return DriverInput("angle", angle * _onset(t, v["start"], v["ramp"]))
     if kind == "steer-sine":
         phase = 2 * np.pi * v["frequency"] * (t - v["start"])
@@ -426,8 +454,8 @@ def driver_input(spec: str, time: np.ndarray, *, speed: float | np.ndarray,
         return DriverInput("torque", v["torque"] * _onset(t, v["start"], v["ramp"]))
     path = _lane_change_path(v["offset"])
     dist = np.concatenate(([0.0], np.cumsum(0.5 * (vel[1:] + vel[:-1]) * np.diff(t))))
-    start = float(v["start"] or 0.0)
+    start = v["start"]
     entry = float(np.interp(start, t, dist)) if start <= t[-1] \
         else float(dist[-1] + vel[-1] * (start - t[-1]))
     return DriverInput("path", path=lambda x: path(np.asarray(x) - entry), preview=v["preview"],
-                       delay=float(v["delay"] or 0.0), lag=float(v["lag"] or 0.0))
+                       delay=v["delay"], lag=v["lag"])

@@ -59,21 +59,37 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..catalogue import Signal, signal_name
 from ..errors import InputError
 from .loads import ChassisGeometry
 from .single_track import cg_to_axles
 from .steering import understeer_gradient
 from .tire import LinearTire, MagicFormulaTire, MF61Tire
 
-__all__ = ["PLANE_SIGNALS", "DriverInput", "Steering", "drive"]
+__all__ = ["GRIP_QUANTITIES", "PLANE_CATALOGUE", "PLANE_SIGNALS", "DriverInput", "Steering",
+           "drive"]
 
-PLANE_SIGNALS: frozenset[str] = frozenset({
-    "steer.delta", "steer.rate", "steer.moment", "steer.sw_angle", "driver.torque",
-    "driver.force", "yaw_rate", "yaw", "lat.a", "lat.v", "lat.y", "sideslip",
-    "tire.front.slip", "tire.rear.slip", "tire.front.side_force", "tire.rear.side_force",
-    "grip.capacity", "grip.used",
-    *(f"tire.{c}.{q}" for c in ("fl", "fr", "rl", "rr") for q in ("side_force", "grip"))})
+_PLAIN = {"steer.delta": "rad", "steer.rate": "rad/s", "steer.moment": "N m",
+          "steer.sw_angle": "rad", "driver.torque": "N m", "driver.force": "N",
+          "yaw_rate": "rad/s", "yaw": "rad", "lat.a": "m/s^2", "lat.v": "m/s", "lat.y": "m",
+          "sideslip": "rad", "grip.capacity": "N", "grip.used": "-"}
+_PER_AXLE = {"tire.slip": "rad", "tire.side_force": "N"}
+_PER_CORNER = {"tire.side_force": "N", "tire.grip": "N"}
+
+PLANE_CATALOGUE: Mapping[str, Signal] = {s.name: s for s in (
+    *(Signal(name, name, unit) for name, unit in _PLAIN.items()),
+    *(Signal(signal_name(q, corner=axle), q, unit, corner=axle)
+      for axle in ("front", "rear") for q, unit in _PER_AXLE.items()),
+    *(Signal(signal_name(q, corner=c), q, unit, corner=c)
+      for c in ("fl", "fr", "rl", "rr") for q, unit in _PER_CORNER.items()))}
+"""Every signal `drive` can give, by name: its quantity, axle or corner and unit."""
+
+PLANE_SIGNALS: frozenset[str] = frozenset(PLANE_CATALOGUE)
 """Every signal `drive` can give (the grip signals with Magic-Formula tyres only)."""
+
+GRIP_QUANTITIES = ("tire.grip", "grip.capacity", "grip.used")
+"""The quantities only Magic-Formula tyres give (a tyre's lateral force capacity): at a corner
+for that corner's tyre, without one for the car (at least one such tyre)."""
 
 Tire = LinearTire | MagicFormulaTire | MF61Tire
 
@@ -244,7 +260,7 @@ def drive(geom: ChassisGeometry, steering: Steering, tires: Mapping[str, Tire], 
         out = [(fyf + fyr) / m - vk * r, (a * fyf - b * fyr) / iz, r, vk * psi + vy, 0.0, 0.0,
                (cmd - lagged) / lag if lag > 0.0 else 0.0]
         if dynamic:
-            torque = sw if torque_input else kc * (sw - i_s * delta)
+            torque = sw if torque_input or kc is None else kc * (sw - i_s * delta)
             out[4] = rate
             out[5] = (gain * torque - n_s * fyf - c_s * rate) / j_s
         return out
@@ -357,7 +373,8 @@ def _signals(states: np.ndarray, sw: np.ndarray, v: np.ndarray, dt: float, dynam
     fyf, fyr = side["fl"] + side["fr"], side["rl"] + side["rr"]
     if dynamic:
         rate = states[:, 5]
-        torque = sw if torque_input else steering.column_stiffness * (sw - i_s * delta)
+        kc = steering.column_stiffness  # None (rigid) only with a torque input here
+        torque = sw if torque_input or kc is None else kc * (sw - i_s * delta)
         moment = gain * torque - n_s * fyf  # eq. 11
     else:
         rate = np.gradient(delta, dt)

@@ -186,12 +186,17 @@ def axle_cornering_stiffness(geom: ChassisGeometry) -> tuple[float, float]:
         naming ``tire.front.cornering_stiffness`` or ``tire.rear.cornering_stiffness`` when the
         tyre's cornering stiffness is missing.
     """
-    for name in ("cornering_stiffness_front", "cornering_stiffness_rear"):
-        if getattr(geom, name) is None:
-            axle = name.rsplit("_", 1)[1]
-            raise InputError(f"the {axle} tyres' cornering stiffness [N/rad per tyre] is missing; "
-                             "steering and lateral dynamics need it", where=FIELD_KEYS[name])
-    return 2.0 * geom.cornering_stiffness_front, 2.0 * geom.cornering_stiffness_rear
+    def missing(axle: str) -> InputError:
+        return InputError(f"the {axle} tyres' cornering stiffness [N/rad per tyre] is missing; "
+                          "steering and lateral dynamics need it",
+                          where=FIELD_KEYS[f"cornering_stiffness_{axle}"])
+
+    front, rear = geom.cornering_stiffness_front, geom.cornering_stiffness_rear
+    if front is None:
+        raise missing("front")
+    if rear is None:
+        raise missing("rear")
+    return 2.0 * front, 2.0 * rear
 
 
 def cg_to_axles(geom: ChassisGeometry) -> tuple[float, float]:

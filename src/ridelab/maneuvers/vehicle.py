@@ -97,7 +97,11 @@ def chassis_geometry(params: VehicleParams) -> ChassisGeometry:
     sprung = m_body + sum(m for m, _, _ in people)
     dx = sum(m * x for m, x, _ in people) / sprung
     dy = sum(m * y for m, _, y in people) / sprung
-    lf, lr = g.cg_to_front_axle - dx, g.cg_to_rear_axle + dx
+    to_front, to_rear = g.cg_to_front_axle, g.cg_to_rear_axle
+    if to_front is None or to_rear is None:  # a full car's file gives both (params.vehicle)
+        raise InputError("load transfer and steering need geometry.cg_to_front_axle and "
+                         "geometry.cg_to_rear_axle [m]", where=params.name)
+    lf, lr = to_front - dx, to_rear + dx
     tf = c["fl"].y - c["fr"].y
     tr = c["rl"].y - c["rr"].y
     front, rear = c["fl"].suspension, c["rl"].suspension

@@ -26,12 +26,17 @@ the roll-centre links then jack the body up by ``J = (F_y,right - F_y,left) 2 h_
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
+from ..catalogue import signal_name
 from ..errors import ComputationError, InputError
 from ..vehicle import Vehicle
 from .result import SimResult
+
+if TYPE_CHECKING:
+    from .signals import Signals
 
 __all__ = ["LOAD_TOLERANCE", "MAX_PASSES", "simulate_driven"]
 
@@ -40,18 +45,6 @@ LOAD_TOLERANCE = 1e-3
 the mean static tyre load [-]."""
 MAX_PASSES = 12
 """Passes of the relaxation before the run is given up as not converging."""
-
-_UNITS = {"steer.delta": "rad", "steer.rate": "rad/s", "steer.moment": "N m",
-          "steer.sw_angle": "rad", "driver.torque": "N m", "driver.force": "N",
-          "yaw_rate": "rad/s", "yaw": "rad", "lat.a": "m/s^2", "lat.v": "m/s", "lat.y": "m",
-          "sideslip": "rad", "grip.capacity": "N", "grip.used": "-"}
-
-
-def _unit(name: str) -> str:
-    if name in _UNITS:
-        return _UNITS[name]
-    return "rad" if name.endswith(".slip") else "N"
-
 
 def simulate_driven(car: Vehicle, spec: str, time: np.ndarray, speed: float | np.ndarray,
                     run: Callable[[dict[str, np.ndarray]], SimResult],
@@ -88,7 +81,7 @@ def simulate_driven(car: Vehicle, spec: str, time: np.ndarray, speed: float | np
     from ..maneuvers import chassis_geometry
     from ..maneuvers.library import driver_input, driver_speed, maneuver_kind
     from ..maneuvers.loads import jacking_force
-    from ..maneuvers.road_plane import drive
+    from ..maneuvers.road_plane import GRIP_QUANTITIES, PLANE_CATALOGUE, drive
     from ..maneuvers.tire import LinearTire
     from ..maneuvers.vehicle import road_plane_tires, steering_mechanism
 
@@ -106,15 +99,16 @@ def simulate_driven(car: Vehicle, spec: str, time: np.ndarray, speed: float | np
     driver = driver_input(spec, time, speed=v, geom=geom, ratio=steering.ratio)
     longitudinal = {"load.ax": np.asarray(ax, float)} if np.any(ax) else {}
     static = car.linear_model().static
-    loads = {c: np.full(time.shape, static[f"tire.{c}.static_load"]) for c in tires}
+    loads = {c: np.full(time.shape, static[signal_name("tire.static_load", corner=c)])
+             for c in tires}
     coupled = not all(isinstance(t, LinearTire) for t in tires.values())
-    jacking = coupled and "load.jack.front" in car.linear_model().inputs
+    jacking = coupled and bool(car.linear_model().signals("load.jack", kind="input"))
     axles = {"front": ("fl", "fr", geom.roll_center_height_front, geom.track_front),
              "rear": ("rl", "rr", geom.roll_center_height_rear, geom.track_rear)}
     linear = {c for c, t in tires.items() if isinstance(t, LinearTire)}
-    missing = [k for k in outputs or () if k.startswith(("grip.", *(f"tire.{c}.grip"
-                                                                 for c in linear)))
-               and (k.startswith("tire.") or not coupled)]
+    asked = [PLANE_CATALOGUE[k] for k in outputs or () if k in PLANE_CATALOGUE]
+    missing = [s.name for s in asked if s.quantity in GRIP_QUANTITIES
+               and (s.corner in linear if s.corner else not coupled)]
     if missing:
         raise InputError(f"{', '.join(missing)}: the lateral force capacity needs Magic-Formula "
                          "tyres (tire.lateral_model = \"magic-formula\" or \"mf61\")",
@@ -124,14 +118,14 @@ def simulate_driven(car: Vehicle, spec: str, time: np.ndarray, speed: float | np
     while True:
         passes += 1
         plane = drive(geom, steering, tires, time=time, speed=v, loads=loads, driver=driver)
-        jack = {f"load.jack.{axle}": jacking_force(plane[f"tire.{lc}.side_force"],
-                                                   plane[f"tire.{rc}.side_force"], h, t)
+        side = {c: plane[signal_name("tire.side_force", corner=c)] for c in tires}
+        jack = {signal_name("load.jack", corner=axle): jacking_force(side[lc], side[rc], h, t)
                 for axle, (lc, rc, h, t) in axles.items()} if jacking else {}
         res = run({"load.ay": plane["lat.a"], **longitudinal, **jack})
         if not coupled:
             break
-        new = {c: np.maximum(np.asarray(res[f"tire.{c}.total_load"], float), 0.0)
-               for c in tires}
+        new = {c: np.maximum(np.asarray(res[signal_name("tire.total_load", corner=c)],
+                                        float), 0.0) for c in tires}
         residual = max(float(np.max(np.abs(new[c] - loads[c]))) for c in tires)
         if residual <= tolerance:
             break
@@ -141,8 +135,9 @@ def simulate_driven(car: Vehicle, spec: str, time: np.ndarray, speed: float | np
                                    f"(last difference {residual:.3g} N)")
         loads = new
     kept = {k: x for k, x in plane.items() if outputs is None or k in outputs}
-    res.signals.update(kept)
-    res.units.update({k: _unit(k) for k in kept})
-    res.metadata.update({"coupling": {"passes": passes, "load_residual": residual,
-                                      "tyres": {c: type(t).__name__ for c, t in tires.items()}}})
+    cast("Signals", res.signals).update(kept)  # SimResult makes its signals a Signals
+    cast("dict[str, str]", res.units).update({k: PLANE_CATALOGUE[k].unit for k in kept})
+    cast("dict[str, Any]", res.metadata).update({"coupling": {
+        "passes": passes, "load_residual": residual,
+        "tyres": {c: type(t).__name__ for c, t in tires.items()}}})
     return res

@@ -292,11 +292,9 @@ class Design:
         if family == "lqr":
             model = self.vehicle().linear_model()
             pairs = [f"feedback={v['lqr.feedback']}", f"force={float(v['lqr.force']):g}"]
-            for out in model.outputs:
-                if out.startswith("susp.") and out.endswith(".travel"):
-                    pairs.append(f"{out}={float(v['lqr.travel']):g}")
-                if out.startswith("tire.") and out.endswith(".defl"):
-                    pairs.append(f"{out}={float(v['lqr.tire']):g}")
+            weight = {"susp.travel": float(v["lqr.travel"]), "tire.defl": float(v["lqr.tire"])}
+            for out in model.signals(tuple(weight), kind="output"):
+                pairs.append(f"{out.name}={weight[out.quantity]:g}")
             return "lqr:" + ",".join(pairs)
         return "passive"
 

@@ -75,8 +75,10 @@ def _simulated(plan: StudyPlan, car: Vehicle, controller: Any, case: Case) -> di
     from ..simulation import simulate
 
     spec = plan.spec
-    names = car.simulation_model().outputs
-    reads = {o.key: o.outputs(names) for o in plan.objectives}
+    model = car.simulation_model()
+    reads = {o.key: o.outputs(model.outputs, model.catalogue) for o in plan.objectives}
+    total_of = {load: s.name for s in model.derived_catalogue.find("tire.total_load")
+                for load in s.sources}  # a tyre's dynamic load -> its total load
     for o in plan.objectives:
         if not reads[o.key]:
             raise InputError(f"no output of this case matches {o.pattern or o.key!r}",
@@ -93,7 +95,7 @@ def _simulated(plan: StudyPlan, car: Vehicle, controller: Any, case: Case) -> di
         values = []
         for name in reads[o.key]:
             if o.statistic == LIFT_OFF:
-                total = res[name[: -len("load")] + "total_load"]
+                total = res[total_of[name]]
                 static = float(total[0] - res[name][0])
                 values.append(float(np.mean(total <= LIFT_OFF_SHARE * abs(static))))
                 continue
@@ -115,7 +117,7 @@ def _analysed(plan: StudyPlan, car: Vehicle, controller: Any, case: Case) -> dic
     from ..simulation import vehicle_wheels
 
     model = car.linear_model()
-    reads = {o.key: o.outputs(model.outputs) for o in plan.objectives}
+    reads = {o.key: o.outputs(model.outputs, model.catalogue) for o in plan.objectives}
     plain: set[str] = set()
     weights: dict[str, str] = {}
     for o in plan.objectives:

@@ -13,8 +13,13 @@ from __future__ import annotations
 import fnmatch
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
+from ..catalogue import describe
 from ..errors import InputError
+
+if TYPE_CHECKING:
+    from ..catalogue import Catalogue
 
 __all__ = ["Objective", "parse_objective"]
 
@@ -43,7 +48,7 @@ class Objective:
     pattern: str
     weighting: str
 
-    def outputs(self, names: Sequence[str]) -> list[str]:
+    def outputs(self, names: Sequence[str], catalogue: Catalogue | None = None) -> list[str]:
         """The outputs of a model this objective reads (for ``lift_off``, every wheel's
         dynamic ``tire[.<c>].load``, of which a simulation gives the ``total_load``).
 
@@ -51,9 +56,16 @@ class Objective:
         ----------
         names : sequence of str
             the model's output names.
+        catalogue : Catalogue, optional
+            the model's catalogue (`LinearModel.catalogue`), which says which outputs are tyre
+            loads; without it the names are read (`ridelab.catalogue.describe`).
         """
         if self.statistic == LIFT_OFF:
-            return [n for n in names if n.startswith("tire.") and n.endswith(".load")]
+            if catalogue is not None:
+                loads = set(catalogue.names("tire.load", kind="output"))
+                return [n for n in names if n in loads]
+            return [n for n in names if describe(n).quantity == "tire.load"]
+        # the pattern is the user's (one dotted part a wildcard), matched against the names
         if "*" not in self.pattern:
             return [self.pattern] if self.pattern in names else []
         parts = self.pattern.count(".")

@@ -277,7 +277,7 @@ class StudyPlan:
         model = car.simulation_model() if self.spec.method == "simulate" else car.linear_model()
         names = model.outputs
         for obj in self.objectives:
-            if not obj.outputs(names):
+            if not obj.outputs(names, model.catalogue):
                 what = "no wheel has tyre load" if obj.statistic == "lift_off" else (
                     f"no output matches {obj.pattern!r}")
                 raise InputError(f"{what} in {car.name} (outputs: "

@@ -98,14 +98,17 @@ def parse_limit(text: str, key: str, car: Vehicle) -> float:
     InputError
         not a positive finite number; ``%`` on an output without a static load.
     """
+    from ..catalogue import signal_name
     from ..units import parse_quantity
 
-    output = key.partition("@")[0]
+    output = key.partition("@")[0]  # the limit's key as written: OUTPUT[@weighting]
     model = car.linear_model()
     text = text.strip()
-    if text.endswith("%"):
-        static = model.static.get(output.replace(".load", ".static_load"))
-        if not output.endswith(".load") or static is None:
+    if text.endswith("%"):  # the limit as written: a share of the static load
+        sig = model.catalogue.signal(output, kind="output")
+        static = None if sig is None or sig.quantity != "tire.load" else model.static.get(
+            signal_name("tire.static_load", corner=sig.corner))
+        if static is None:
             raise InputError(f"limit {text!r}: a share in % applies to a tyre load with a "
                              "static load (tire.<corner>.load)", where=key)
         value = parse_quantity(text[:-1], "length", name=key) / 100.0 * float(static)
