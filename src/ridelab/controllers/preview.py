@@ -193,8 +193,8 @@ class PreviewDesign:
         """
         if road in self.track_map:
             return self.track_map[road]
-        parts = road.split(".")
-        return parts[1][-1] if len(parts) == 3 else ""
+        sig = self.model.catalogue.signal(road, "input")
+        return sig.corner[-1:] if sig is not None else ""  # a full car's corner: fl -> l
 
     def sensor_height(self, track: str) -> str:
         """The measurement the controller reads as the sensor point's road height."""
@@ -397,7 +397,8 @@ def design_preview(model: LinearModel, *, speed: float, distance: float = 0.0,
     cost = QuadraticCost(cost_c.Q * Ts, cost_c.R * Ts, cost_c.N * Ts)
     step = speed * Ts
     n_front = round(distance / step)
-    layout = dict(wheels) if wheels is not None else _wheels_by_name(eq.roads, wheelbase, where)
+    layout = dict(wheels) if wheels is not None else _wheels_by_corner(model, eq.roads,
+                                                                       wheelbase, where)
     missing = [r for r in eq.roads if r not in layout]
     if missing:
         raise InputError(f"no wheel position for road input {missing[0]!r}", where=where)
@@ -420,17 +421,18 @@ def design_preview(model: LinearModel, *, speed: float, distance: float = 0.0,
                          name, track_map)
 
 
-def _wheels_by_name(roads: Sequence[str], wheelbase: float,
-                    where: str) -> dict[str, tuple[str, float]]:
-    """Track and distance behind the front axle of each road input from the corner names of
-    a quarter car (``road.z``) or a full car (``road.<f|r><l|r>.z``) and the wheelbase."""
+def _wheels_by_corner(model: LinearModel, roads: Sequence[str], wheelbase: float,
+                      where: str) -> dict[str, tuple[str, float]]:
+    """Track and distance behind the front axle of each road input from its corner (the
+    model's catalogue): none on a quarter car, a full car's ``<f|r><l|r>`` and the
+    wheelbase."""
     out = {}
     for road in roads:
-        parts = road.split(".")
-        if len(parts) == 2:
+        sig = model.catalogue.signal(road, "input")
+        corner = sig.corner if sig is not None else ""
+        if not corner:
             out[road] = ("", 0.0)
             continue
-        corner = parts[1]
         if len(corner) != 2 or corner[0] not in "fr" or corner[1] not in "lr":
             raise InputError(f"road input {road!r}: give the wheels' positions (wheels=) for a "
                              "model other than a quarter or a full car", where=where)
@@ -471,7 +473,7 @@ def _builder(distance_key: bool):
         for key in given:
             model.output_index(key)
         weights = {k: v for k, v in (default_weights(model) | given).items() if v > 0.0}
-        if any(len(r.split(".")) == 3 for r in model.inputs_of_kind("road.z")) \
+        if any(s.corner for s in model.signals("road.z", kind="input")) \
                 and not hasattr(target, "params"):
             raise InputError("wheelbase preview needs the Vehicle (its axle positions), not "
                              "only its model", where="controller preview")
