@@ -1,6 +1,6 @@
 """LQR and LQG designed at the controller's sample time: the sampled-data optimum.
 
-A continuous design run at a sample time Ts is emulated (`ridelab.simulation.hook`: the
+A continuous design run at a sample time Ts is emulated (`ridelab.hook`: the
 ramp-invariant equivalent), which is exact only as Ts -> 0: a Kalman filter whose poles are
 fast against 1/Ts loses what the emulation cannot follow (the sedan's default LQG at 1 kHz:
 seat a_w 3.4 % above the same design at 0.1 ms). Designed at Ts instead, on the plant the
