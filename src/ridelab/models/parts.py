@@ -8,11 +8,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
 from ..catalogue import Catalogue, ElementInfo, Signal, describe
 from ..elements import CURVE_KINDS, kinds_of
+from ..errors import InputError
 from ..linear import LinearModel
 from ..network import Assembly, Network
 from ..params.passenger import ResolvedPassenger
@@ -120,7 +122,7 @@ class ModelBuilder:
                  "a": ("acceleration", "m/s^2")}
         for qty, name in names.items():
             method, unit = kinds[qty]
-            self.output(name, unit, lambda asm, m=method, p=point: getattr(asm, m)(p),
+            self.output(name, unit, partial(getattr(Assembly, method), point=point),
                         quantity=f"{part}.{qty}", corner=corner, seat=seat, member=member)
 
     def _relative(self, name: str, unit: str, a: str, b: str, method: str, *, quantity: str,
@@ -146,7 +148,7 @@ class ModelBuilder:
             for order, suffix, unit in ((0, "", "rad"), (1, "_dot", "rad/s"),
                                         (2, "_ddot", "rad/s^2")):
                 self.output(coord + suffix, unit,
-                            lambda asm, c=coord, o=order: asm.coordinate_rows(c, o))
+                            partial(Assembly.coordinate_rows, coord=coord, order=order))
 
     def body_point(self, name: str, x: float, y: float) -> str:
         """A point of the rigid body at (x, y) from the CG [m]: z + x theta + y phi."""
@@ -203,7 +205,7 @@ class ModelBuilder:
         for dof, name in (("theta", "ax"), ("phi", "ay")):
             if dof in self.body_dofs:  # what the car's accelerometers measure
                 self.output(f"body.{name}", "m/s^2",
-                            lambda asm, u=f"load.{name}": asm.input_row(u))
+                            partial(Assembly.input_row, name=f"load.{name}"))
         if "theta" in self.body_dofs:
             front = [c for c in p.corners if c.axle == "front"]
             rear = [c for c in p.corners if c.axle == "rear"]
@@ -287,21 +289,21 @@ class ModelBuilder:
         self._relative(f"susp{s}.rate", "m/s", body_point, wheel, "velocity",
                        quantity="susp.rate", corner=c)
         self.output(f"susp{s}.force", "N",
-                    lambda asm, n=f"susp{s}", a=f"act{s}": _sum_forces(asm, (n, a, "nl." + n)),
+                    partial(_sum_forces, names=(f"susp{s}", f"act{s}", f"nl.susp{s}")),
                     quantity="susp.force", corner=c)
         self._relative(f"tire{s}.defl", "m", wheel, road, "displacement",
                        quantity="tire.defl", corner=c)
         self.output(f"tire{s}.load", "N",
-                    lambda asm, n=f"tire{s}": _sum_forces(asm, (n, "nl." + n)),
+                    partial(_sum_forces, names=(f"tire{s}", f"nl.tire{s}")),
                     quantity="tire.load", corner=c)
         self._static.append((f"tire{s}.static_load",
-                             lambda asm, n=f"tire{s}": asm.element_force(n)))
+                             partial(Assembly.element_force, name=f"tire{s}")))
         self._static.append((f"susp{s}.static_force",
-                             lambda asm, n=f"susp{s}", a=f"act{s}": _sum_forces(asm, (n, a))))
+                             partial(_sum_forces, names=(f"susp{s}", f"act{s}"))))
         self._static.append((f"susp{s}.static_travel",  # from the unloaded length [m]
-                             lambda asm, a=body_point, b=wheel: asm.relative(a, b)))
+                             partial(Assembly.relative, a=body_point, b=wheel)))
         self._static.append((f"tire{s}.static_defl",
-                             lambda asm, w=wheel, r=road: asm.relative(w, r)))
+                             partial(Assembly.relative, a=wheel, b=road)))
 
     def _suspension(self, corner: Corner, s: str, body_point: str, wheel: str) -> None:
         sp = corner.suspension
@@ -313,10 +315,11 @@ class ModelBuilder:
             self.input(inp, "m/s", quantity="act.velocity", corner=c)
             self.element(act, "velocity_actuator", corner=c, between=between, input=inp,
                          stiffness=sp.stiffness, damping=sp.damping)
-            self.output(f"{act}.force", "N", lambda asm, a=act: asm.element_force(a),
+            self.output(f"{act}.force", "N", partial(Assembly.element_force, name=act),
                         quantity="act.force", corner=c)
-            self.output(f"{act}.velocity", "m/s", lambda asm, u=f"{act}.velocity":
-                        asm.input_row(u), quantity="act.velocity", corner=c)
+            self.output(f"{act}.velocity", "m/s",
+                        partial(Assembly.input_row, name=f"{act}.velocity"),
+                        quantity="act.velocity", corner=c)
             return
         self.net.spring(name, body_point, wheel, sp.stiffness)
         self.net.damper(name, body_point, wheel, sp.damping)
@@ -327,15 +330,14 @@ class ModelBuilder:
             self.input(inp, "N", quantity="act.force", corner=c)
             if sp.actuator == "force":
                 self.element(act, "force_actuator", corner=c, between=between, input=inp)
-                self.output(f"{act}.force", "N", lambda asm, u=inp: asm.input_row(u),
+                self.output(f"{act}.force", "N", partial(Assembly.input_row, name=inp),
                             quantity="act.force", corner=c)
             else:  # the semi-active device's whole force: nominal damper plus increment
                 self.element(act, "semi_active_damper", corner=c, between=between,
                              input=inp,
                              reads={"rate": f"{act}.velocity"}, damping=sp.damping)
                 self.output(f"{act}.force", "N",
-                            lambda asm, n=name, a=act: _sum_forces_of(asm, ((n, "damper"),
-                                                                            (a, None))),
+                            partial(_sum_forces_of, elements=((name, "damper"), (act, None))),
                             quantity="act.force", corner=c)
             self._relative(f"{act}.velocity", "m/s", body_point, wheel, "velocity",
                            quantity="act.velocity", corner=c)
@@ -494,5 +496,9 @@ def roll_axis_height(params: VehicleParams) -> float:
     if params.model == "half-roll":
         return g.roll_center_height
     _, x, _ = carried_mass(params)
-    lf, lr = g.cg_to_front_axle - x, g.cg_to_rear_axle + x
+    to_front, to_rear = g.cg_to_front_axle, g.cg_to_rear_axle
+    if to_front is None or to_rear is None:  # a two-axle car's file gives both
+        raise InputError("the roll axis needs geometry.cg_to_front_axle and "
+                         "geometry.cg_to_rear_axle [m]", where=params.name)
+    lf, lr = to_front - x, to_rear + x
     return (g.roll_center_height_front * lr + g.roll_center_height_rear * lf) / (lf + lr)
