@@ -19,7 +19,7 @@ from ..units import parse_quantity
 from ..vehicle import Vehicle, track_width, vehicle_wheels
 from .engine import simulate_inputs, time_grid
 from .result import SimResult
-from .sensors import Sensors, look_ahead, parse_sensors
+from .sensors import Sensors, is_look_ahead, look_ahead, parse_sensors
 
 if TYPE_CHECKING:
     from ..maneuvers import ManeuverInputs
@@ -219,8 +219,7 @@ def _on_grid(speed: SpeedProfile, time: np.ndarray) -> np.ndarray:
 
 def _look_ahead(car: Vehicle, controller: Any, inputs: Any) -> dict[str, np.ndarray]:
     """The ``road.<track>.ahead`` heights the controller reads, L ahead of the front axle."""
-    names = [m for m in getattr(controller, "measurements", ())
-             if m.startswith("road.") and m.endswith(".ahead")]
+    names = [m for m in getattr(controller, "measurements", ()) if is_look_ahead(m)]
     if not names:
         return {}
     return look_ahead(inputs, vehicle_wheels(car), float(getattr(controller, "look_ahead", 0.0)),

@@ -35,7 +35,8 @@ from ..catalogue import describe
 from ..errors import InputError
 from ..linear import LinearModel
 
-__all__ = ["Sensors", "ahead_name", "equip", "look_ahead", "parse_sensors", "sensor_name"]
+__all__ = ["Sensors", "ahead_name", "equip", "is_look_ahead", "look_ahead", "parse_sensors",
+           "sensor_name"]
 
 
 @dataclass(frozen=True)
@@ -141,6 +142,19 @@ def ahead_name(track: str) -> str:
     return f"road.{track}.ahead" if track else "road.ahead"
 
 
+def is_look_ahead(measurement: str) -> bool:
+    """Whether a controller's measurement is a look-ahead road height (``road.<track>.ahead``,
+    ``road.ahead``): a signal the run adds, so not in the model's catalogue, and read as
+    `ridelab.catalogue.describe` reads a name.
+
+    Parameters
+    ----------
+    measurement : str
+        a measurement a controller declares.
+    """
+    return describe(measurement).quantity == "road.ahead"
+
+
 def sensor_name(measurement: str) -> str:
     """The noisy reading of a measurement: ``body.fl.a`` -> ``sensor.body.fl.a``,
     ``state:body.z`` -> ``sensor.state.body.z``.
@@ -221,7 +235,7 @@ def _augment(model: LinearModel, inputs: Sequence[str], outputs: Sequence[tuple[
 def _unit(model: LinearModel, measurement: str) -> str:
     if measurement.startswith("state:"):
         return model.units.get(measurement[6:], "")
-    return model.units.get(measurement, "m" if measurement.endswith(".ahead") else "")
+    return model.units.get(measurement, "m" if is_look_ahead(measurement) else "")
 
 
 def equip(model: LinearModel, controller: Any, exogenous: Mapping[str, np.ndarray],
@@ -254,8 +268,7 @@ def equip(model: LinearModel, controller: Any, exogenous: Mapping[str, np.ndarra
     if not isinstance(controller, KernelController) or not measurements:
         return model, controller, dict(exogenous)
     exo = dict(exogenous)
-    ahead = [m for m in measurements if m.startswith("road.") and m.endswith(".ahead")
-             and m not in model.outputs]
+    ahead = [m for m in measurements if is_look_ahead(m) and m not in model.outputs]
     new_inputs = list(ahead)
     rows: list[tuple[str, np.ndarray, np.ndarray, str]] = []
     width = len(model.inputs) + len(ahead)
