@@ -36,9 +36,9 @@ def test_lift_off_reads_the_tyre_loads(name):
 
 def test_the_fmu_splits_inputs_as_the_simulation_does():
     assert EXOGENOUS_PREFIXES == ("road.", "load.")  # the FMU's documented contract
-    car = ridelab.preset("sedan")
-    lm = car.linear_model()
-    for model in (lm, closed_loop(lm, parse_controller("lqr", car))):
+    quarter = ridelab.preset("mathworks-quarter")
+    loop = closed_loop(quarter.linear_model(), parse_controller("lqr", quarter))
+    for model in (ridelab.preset("sedan").linear_model(), loop):  # roads, loads, actuators
         fmu = FmuModel(model, 1e-3, model.outputs[:3])
         assert fmu.exogenous == tuple(u for u in model.inputs if u.startswith(("road.", "load.")))
         assert fmu.held == tuple(u for u in model.inputs if u.startswith("act."))

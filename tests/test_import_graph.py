@@ -18,6 +18,7 @@ on the simulation's own hook, or a model's summary calling an analysis of that m
 from __future__ import annotations
 
 import ast
+import functools
 import itertools
 from pathlib import Path
 
@@ -74,6 +75,7 @@ def _lazy_names(files: dict[str, Path]) -> dict[str, dict[str, str]]:
     return lazy
 
 
+@functools.cache  # read once for all the tests (the sources do not change during a run)
 def import_graph() -> dict[str, dict[str, bool]]:
     """Module -> {imported ridelab module: True when imported at module level}. A name
     imported from a lazy package is an import of the module that defines it."""
