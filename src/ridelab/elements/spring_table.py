@@ -8,7 +8,7 @@ the linear model carries; the simulation adds the rest through ``nl.susp.<c>.for
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import TYPE_CHECKING, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from . import curves
 from ._suspension import added, suspension
@@ -28,6 +28,17 @@ class SpringTable(CurveKind):
     argument = "travel"
     keys = ("spring_curve",)
     files: ClassVar[Mapping[str, tuple[str, str]]] = {"spring_curve": ("travel", "force")}
+
+    def file_rules(self, data: dict[str, Any]) -> dict[str, Any]:
+        """``stiffness`` of a spring curve is its tangent at the static position (not
+        given)."""
+        if data.get("spring_curve") is not None:
+            if "stiffness" in data:
+                raise ValueError("spring_curve replaces stiffness (the curve's tangent at the "
+                                 "static position is the linear rate): give one of them")
+            data = {**data, "stiffness": curves.tangent(*curves.spring_table(
+                data["spring_curve"]))}
+        return data
 
     def present(self, place: tuple[Corner, ...]) -> bool:
         return suspension(place).spring_curve is not None

@@ -5,13 +5,13 @@ Every rate is *at the wheel*. Units are SI: kg, m, N/m, N s/m, N m/rad, kg m^2.
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from ..elements import CURVE_KINDS, curves
+from ..elements import damper_table as damper_kind
 
 if TYPE_CHECKING:
     from ..roads.enveloping import TandemCam
@@ -126,17 +126,11 @@ class SuspensionParams(_Section):
 
     @model_validator(mode="before")
     @classmethod
-    def _stiffness_from_curve(cls, data: Any) -> Any:
-        """``stiffness`` of a spring curve is its tangent at the static position; the
-        semi-active bounds of curves are their ratios' range."""
+    def _bounds_from_curves(cls, data: Any) -> Any:
+        """The semi-active bounds of curves are their ratios' range."""
         if not isinstance(data, dict):
             return data
         data = dict(data)
-        if data.get("spring_curve") is not None:
-            if "stiffness" in data:
-                raise ValueError("spring_curve replaces stiffness (the curve's tangent at the "
-                                 "static position is the linear rate): give one of them")
-            data["stiffness"] = curves.tangent(*curves.spring_table(data["spring_curve"]))
         for side, pick in (("min", 0), ("max", 1)):
             key = f"damping_{side}_curve"
             if data.get(key) is not None and data.get("actuator") == "semi-active":
@@ -146,25 +140,9 @@ class SuspensionParams(_Section):
                     *curves.damper_table(data[key], key))[pick])
         return data
 
-    @model_validator(mode="before")
-    @classmethod
-    def _damping_from_curve(cls, data: Any) -> Any:
-        """``damping`` of a curve damper is the curve's tangent at rest."""
-        if not isinstance(data, dict):
-            return data
-        given = [k for k in _CURVE_DAMPER_KEYS if k in data]
-        if not given:
-            return data
-        if "damping" in data:
-            raise ValueError(f"{given[0]} replaces damping (the curve's tangent at rest is "
-                             "the linear rate): give one of them")
-        table = _damper_curve_of(data)
-        # without a curve (a bad or missing companion key) the other rules name the fault
-        return {**data, "damping": 0.0 if table is None else max(0.0, curves.tangent(*table))}
-
     def damper_table(self) -> tuple[np.ndarray, np.ndarray] | None:
         """The damper's force-velocity curve [m/s, N], or None for a linear damper."""
-        return _damper_curve_of(self.model_dump(exclude_none=True))
+        return damper_kind.table_of(self.model_dump(exclude_none=True))
 
     def spring_table(self) -> tuple[np.ndarray, np.ndarray] | None:
         """The spring's force-travel curve from the static position [m, N], or None."""
@@ -254,39 +232,11 @@ class SuspensionParams(_Section):
         return self
 
 
-_CURVE_DAMPER_KEYS = ("damper_curve", "damping_rebound", "damping_compression")
-
-
 def _extrapolated(x: np.ndarray, f: np.ndarray, s: np.ndarray) -> np.ndarray:
     """A piecewise-linear curve at s, extrapolated along its end segments (as the kernel)."""
     slopes = np.diff(f) / np.diff(x)
     j = np.clip(np.searchsorted(x, s) - 1, 0, slopes.size - 1)
     return np.asarray(f[j] + slopes[j] * (s - x[j]))
-
-
-def _damper_curve_of(data: dict[str, Any]) -> tuple[np.ndarray, np.ndarray] | None:
-    """The damper curve the keys ``data`` describe (a table or the parametric rates), or
-    None; ValueError for a table that is not passive."""
-    if data.get("damper_curve") is not None:
-        return curves.damper_table(data["damper_curve"])
-    keys = ("damping_rebound", "damping_compression", "blowoff_rebound",
-            "damping_rebound_blowoff", "blowoff_compression", "damping_compression_blowoff")
-    values = {k: data.get(k) for k in keys}
-    if values["damping_rebound"] is None or values["damping_compression"] is None or any(
-            v is not None and (isinstance(v, bool) or not isinstance(v, int | float)
-                               or not math.isfinite(v) or v < 0.0) for v in values.values()):
-        return None  # the fields' own validation names a missing or a bad value
-    for side in ("rebound", "compression"):
-        knee, after = values[f"blowoff_{side}"], values[f"damping_{side}_blowoff"]
-        if (knee is None) != (after is None) or knee == 0.0:
-            return None  # the after-validator names the rule
-    x, f = curves.parametric_damper(
-        float(values["damping_rebound"]), float(values["damping_compression"]),
-        rebound_knee=values["blowoff_rebound"], rebound_after=values["damping_rebound_blowoff"],
-        compression_knee=values["blowoff_compression"],
-        compression_after=values["damping_compression_blowoff"])
-    curves.check_passive(x, f, "damping_rebound")
-    return x, f
 
 
 class WheelParams(_Section):
