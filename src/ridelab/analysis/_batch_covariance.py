@@ -161,8 +161,9 @@ class CovariancePlan:
     pade_order: int
     road: _Schur
     x_rr: np.ndarray  # road covariance in its Schur coordinates (n_r, n_r)
-    z_r: np.ndarray  # each wheel's road displacement over the road coordinates (wheels, n_r)
-    v_r: np.ndarray  # each wheel's road velocity (zero without a velocity input) (wheels, n_r)
+    road_rows: np.ndarray  # each wheel's road displacement, then velocity (zero without a
+    # velocity input), over the road coordinates (inputs, n_r)
+    road_rows_x: np.ndarray  # road_rows @ x_rr (inputs, n_r)
     weighting: _Weighting | None  # the weighting filters (None without weightings)
     gain: np.ndarray  # each row's weighting feedthrough (1 for an unweighted row)
 
@@ -202,8 +203,8 @@ class CovariancePlan:
             weighting = _Weighting(form.T, _h(form.U) @ b_w, c_rows @ form.U,
                                    form.shifted_inverses(np.conj(np.diag(road.T))),
                                    form.shifted_inverses(np.conj(np.diag(form.T))))
-        return cls(case, order, road, x_rr, block.z @ road.U,
-                   (block.v @ road.U) * has_v[:, None], weighting, gain)
+        road_rows = np.concatenate([block.z @ road.U, (block.v @ road.U) * has_v[:, None]])
+        return cls(case, order, road, x_rr, road_rows, road_rows @ x_rr, weighting, gain)
 
     @property
     def rows(self) -> list[int]:
@@ -259,15 +260,16 @@ class CovariancePlan:
                C: np.ndarray, D: np.ndarray) -> np.ndarray:
         """The recursion road → vehicle → weightings (module docstring)."""
         case = self.case
-        road_rows = np.concatenate([self.z_r, self.v_r])  # over the inputs' columns
+        rows_r, rows_rx = self.road_rows, self.road_rows_x
         T_r, x_rr = self.road.T, self.x_rr
-        # road -> vehicle: K_AR U_R = (Bz z + Bv v) U_R
-        k_ar = W @ (B @ road_rows)
-        x_ar = _solve_dt(k_ar @ x_rr, lam, T_r)
-        f = k_ar @ _h(x_ar)
+        # road -> vehicle: K̃_AR = V⁻¹ B_road R (R: the inputs' rows over the road coordinates),
+        # rank = the road inputs: every product goes through that rank
+        k_in = W @ B
+        x_ar = _solve_dt(k_in @ rows_rx, lam, T_r)
+        f = k_in @ (rows_r @ _h(x_ar))
         x_aa = _solve_dd(f + _h(f), lam, lam)
         # output rows over the road and vehicle coordinates (before a weighting's gain)
-        c_r = D @ road_rows
+        c_r = D @ rows_r
         c_a = C @ V
         w = self.weighting
         if w is None:
@@ -275,8 +277,9 @@ class CovariancePlan:
                     + 2.0 * _rowwise(c_a, x_ar, c_r))
         first = len(case.outputs)
         k_wr, k_wa = w.w_in @ c_r[:, first:], w.w_in @ c_a[:, first:]
-        x_wr = _solve_tt(k_wr @ x_rr + k_wa @ x_ar, w.after_road, T_r)
-        x_wa = _solve_td(k_wr @ _h(x_ar) + k_wa @ x_aa + x_wr @ _h(k_ar), w.T, lam)
+        x_wr = _solve_tt(w.w_in @ (D[:, first:] @ rows_rx) + k_wa @ x_ar, w.after_road, T_r)
+        x_wa = _solve_td(k_wr @ _h(x_ar) + k_wa @ x_aa + (x_wr @ _h(rows_r)) @ _h(k_in),
+                         w.T, lam)
         f = k_wr @ _h(x_wr) + k_wa @ _h(x_wa)
         x_ww = _solve_tt(f + _h(f), w.after_self, w.T)
         g = self.gain[None, :, None]
