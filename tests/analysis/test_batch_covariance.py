@@ -113,3 +113,22 @@ def test_defective_unstable_or_non_finite_designs_are_left_to_the_schur_method()
     # the Schur method takes the defective design (its answer is the dense solution's)
     full = covariance_rms(defective, "iso8608:C", speed=SPEED, outputs=["body.a"])
     assert np.isfinite(full["body.a"])
+
+
+def test_a_wheel_without_a_road_velocity_input_equals_covariance_rms():
+    """A model whose tyre has no damping input (no ``road.v``): the velocity rows drop out."""
+    car = ridelab.preset("mathworks-quarter").modified({"suspension.actuator": "none"})
+    full = car.linear_model()
+    keep = [i for i, name in enumerate(full.inputs) if name != "road.v"]
+    model = ridelab.LinearModel(A=full.A, B=full.B[:, keep], C=full.C, D=full.D[:, keep],
+                                states=full.states, inputs=[full.inputs[i] for i in keep],
+                                outputs=full.outputs)
+    outputs = ["body.a", "susp.travel", "tire.defl"]
+    case = _case(model, "iso8608:D", speed=SPEED, wheels=None, outputs=outputs,
+                 weighting=None, band=None)
+    assert case.wheels[0].v_input is None
+    plan = CovariancePlan.of(case)
+    variances, done = plan.variances(*_stack(plan, [model]))
+    assert done.all()
+    ref = covariance_rms(model, "iso8608:D", speed=SPEED, outputs=outputs)
+    assert_allclose(np.sqrt(variances[0]), [ref[k] for k in outputs], rtol=1e-10)  # round-off
