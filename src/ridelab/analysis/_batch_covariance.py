@@ -12,17 +12,19 @@ solves
     T_k X_kj + X_kj T_jᴴ + F̃_kj = 0,
 
 F̃_kj gathering the couplings K̃_kl = Ũ_k⁻¹ K_kl Ũ_l of the blocks before (the recursion of
-`covariance._block_covariance`; the noise drives the road block only). Between two vehicle
-blocks it is elementwise, X = −F̃ / (λ_i + conj λ_m); against a Schur block it is one
+`covariance._block_covariance`; the noise drives the road block only). Within the vehicle
+block it is elementwise, X = −F̃ / (λ_i + conj λ_m); against a Schur block it is one
 back-substitution along that block's triangle, each step vectorised over every design and
-mode. With the output rows c̃_k = C_k Ũ_k, var(y) = Σ_kj c̃_k X_kj c̃_jᴴ (real to round-off). No
-Schur form or Sylvester solve per design, no loop over designs in Python.
+mode. The road enters the vehicle through its few input columns (two per wheel), so every
+product with the road block goes through that rank. With the output rows c̃_k = C_k Ũ_k,
+var(y) = Σ_kj c̃_k X_kj c̃_jᴴ (real to round-off). No Schur form or Sylvester solve per
+design, no loop over designs in Python.
 
 The eigenvectors of a defective or nearly defective vehicle matrix are ill-conditioned: a
 design whose eigenvector matrix has κ_F(V) = ‖V‖_F ‖V⁻¹‖_F above `CONDITION_LIMIT`, or a matrix
 entry that is not finite, is left to `covariance_rms` (the Schur method). A design with an
-eigenvalue whose real part is not below −1e-9 1/s is left to it too: it refuses the
-design (no stationary response) with its own message. Tests: the same variances as `covariance_rms`
+eigenvalue whose real part is not below −1e-9 1/s is left to it too: it refuses the design
+(no stationary response) with its own message. Tests: the same variances as `covariance_rms`
 design by design, and as scipy's Lyapunov solver on the stacked system.
 """
 
