@@ -234,3 +234,28 @@ def test_actuator_specific_keys_apply_only_to_their_actuators(actuator):
             with pytest.raises(ridelab.InputError, match=rf"car.toml: key 'suspension\.{key}': "
                                                          rf"{key} applies only to actuator"):
                 ridelab.params.parse_vehicle(raw, where="car.toml")
+
+
+def test_modified_checks_the_changed_values_as_a_file_would():
+    """`Vehicle.modified` checks the magnitudes of the changed keys only (the rest was checked
+    when the vehicle was read): the same refusals as the whole file's check, the same vehicle."""
+    import numpy as np
+
+    import ridelab
+    from ridelab.errors import InputError
+    from ridelab.params.vehicle import parse_vehicle
+
+    car = ridelab.preset("sedan")
+    for change in ({"body.mass": 1e-9}, {"suspension.front.damping": 1e11},
+                   {"suspension.rear": {**car.params.raw["suspension"]["rear"],
+                                        "stiffness": 1e13}}):
+        with pytest.raises(InputError, match="outside the range"):
+            car.modified(change)
+    changed = car.modified({"suspension.front.damping": 2100.0, "body.mass": 1700.0})
+    raw = {**car.params.raw, "body": {**car.params.raw["body"], "mass": 1700.0}}
+    raw["suspension"] = {**raw["suspension"],
+                         "front": {**raw["suspension"]["front"], "damping": 2100.0}}
+    whole = parse_vehicle(raw, where="edited")  # every magnitude checked
+    a, b = changed.linear_model(), ridelab.Vehicle(whole).linear_model()
+    np.testing.assert_array_equal(a.A, b.A)
+    np.testing.assert_array_equal(a.B, b.B)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import os
 import tomllib
 from collections.abc import Mapping
@@ -111,7 +110,7 @@ class Vehicle:
             if not isinstance(dotted, str):
                 raise InputError(f"{dotted!r} is of type {type(dotted).__name__}, not a dotted "
                                  "file key (e.g. 'body.mass')", where="changes")
-        raw = copy.deepcopy(dict(self.params.raw))
+        raw = _copy_tree(self.params.raw)
         where = f"{self.name} (modified)"
         for dotted, value in changes.items():
             *path, last = dotted.split(".")
@@ -141,7 +140,18 @@ class Vehicle:
             if value is not None and shadow:
                 raise InputError(f"key {dotted!r} would change nothing: {', '.join(shadow)} "
                                  "override it at every corner (change those)", where=where)
-        return Vehicle(parse_vehicle(raw, where=where))
+        return Vehicle(parse_vehicle(raw, where=where, changed=changes))
+
+
+def _copy_tree(value: Any) -> Any:
+    """A copy of a parsed TOML tree: its tables and arrays new, its leaves (str, numbers, dates:
+    immutable) shared — what `copy.deepcopy` gives, without its memo (a quarter of a sweep
+    design's file check)."""
+    if isinstance(value, Mapping):
+        return {k: _copy_tree(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_copy_tree(v) for v in value]
+    return value
 
 
 def preset(name: str) -> Vehicle:

@@ -12,6 +12,7 @@ the most specific wins. The same holds for ``[wheel]`` and ``[tire]``.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -210,7 +211,8 @@ def _read_curve_files(raw: dict[str, Any], folder: Path, where: str) -> None:
                     raise InputError(f"key '{path}.{key}': {exc}", where=where) from None
 
 
-def parse_vehicle(raw: Mapping[str, Any], *, where: str = "vehicle") -> VehicleParams:
+def parse_vehicle(raw: Mapping[str, Any], *, where: str = "vehicle",
+                  changed: Mapping[str, Any] | None = None) -> VehicleParams:
     """Validate a vehicle description given as a dict (the parsed TOML).
 
     Parameters
@@ -219,6 +221,10 @@ def parse_vehicle(raw: Mapping[str, Any], *, where: str = "vehicle") -> VehicleP
         the vehicle file's tables (as `tomllib` reads them).
     where : str
         the file or preset, for error messages.
+    changed : mapping, optional
+        dotted keys to values: ``raw`` is a validated vehicle with only these changed, so the
+        magnitudes of these alone are checked (`ridelab.Vehicle.modified`; a sweep design's
+        file check); every other rule applies to the whole.
     """
     model = raw.get("model")
     if model not in MODELS:
@@ -232,7 +238,11 @@ def parse_vehicle(raw: Mapping[str, Any], *, where: str = "vehicle") -> VehicleP
     for key in ("name", "source", "description"):
         if key in raw and not isinstance(raw[key], str):
             raise InputError(f"key {key!r}: value {raw[key]!r} must be a string", where=where)
-    _check_magnitudes(raw, "", where)
+    if changed is None:
+        _check_magnitudes(raw, "", where)
+    else:
+        for dotted, value in changed.items():
+            _check_magnitudes(value, dotted, where)
     body = _section(BodyParams, raw, "body", where)
     geometry = _section(GeometryParams, raw, "geometry", where, required=False)
     _check_geometry(geometry, model, where)
@@ -281,14 +291,23 @@ def _check_magnitudes(value: Any, key: str, where: str) -> None:
         return
     if isinstance(value, bool) or not isinstance(value, int | float):
         return
-    leaf = key.rpartition(".")[2].split("[")[0]
+    rule = _magnitude_rule(key.rpartition(".")[2].split("[")[0])
+    if rule is None:
+        return
+    low, high, unit = rule
+    size = abs(value)
+    if math.isfinite(value) and (size > high or (value != 0 and size < max(low, 0.0))):
+        raise InputError(f"key {key!r}: value {value!r} is outside the range "
+                         f"{low:g} to {high:g} {unit} of a road vehicle", where=where)
+
+
+@functools.lru_cache(maxsize=1024)
+def _magnitude_rule(leaf: str) -> tuple[float, float, str] | None:
+    """The first `MAGNITUDES` rule whose word is in a key's last part, or None."""
     for word, low, high, unit in MAGNITUDES:
         if word in leaf:
-            size = abs(value)
-            if math.isfinite(value) and (size > high or (value != 0 and size < max(low, 0.0))):
-                raise InputError(f"key {key!r}: value {value!r} is outside the range "
-                                 f"{low:g} to {high:g} {unit} of a road vehicle", where=where)
-            return
+            return low, high, unit
+    return None
 
 
 def _format_error(exc: ValidationError, prefix: str, where: str,
