@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
+from ..catalogue import describe, signal_name
 from ..errors import InputError
 from ..params.vehicle import parse_vehicle
 from ..units import G
@@ -56,10 +57,7 @@ def _rename(name: str, corner: str) -> str:
         return _STATES[name].format(c=corner)
     if name.startswith("state:"):
         raise InputError(f"the quarter car's state {name[6:]!r} has no counterpart at a corner")
-    part, _, rest = name.partition(".")
-    if part == "body":
-        return f"body.{rest}.{corner}"
-    return f"{part}.{corner}.{rest}"
+    return signal_name(describe(name).quantity, corner=corner)  # a quarter car's: no corner
 
 
 def design_decentralised_lqr(car: Any, *, weights: Mapping[str, float] | None = None,

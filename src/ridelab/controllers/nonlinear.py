@@ -33,6 +33,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from ..catalogue import signal_name
 from ..errors import InputError
 from ..hook import KernelController
 from ..law_kinds import HEADER
@@ -156,19 +157,19 @@ def resolve_plant(car: Vehicle | LinearModel, family: str, need: ActuatorNeed) -
 
 # -- signals ---------------------------------------------------------------------------------
 def corner_output(model: LinearModel, part: str, quantity: str, corner: str) -> str:
-    """The output name of a quantity at a corner: ``susp.fl.travel`` or ``body.a.fl``.
+    """The output of a quantity at a corner (the model's catalogue): ``susp.fl.travel`` for
+    ``susp``, ``travel``, ``fl``; ``body.a.fl`` for ``body``, ``a``, ``fl``.
 
     Raises
     ------
     InputError
         the model has no such output.
     """
-    names = [f"{part}.{quantity}"] if not corner else [f"{part}.{corner}.{quantity}",
-                                                       f"{part}.{quantity}.{corner}"]
-    for name in names:
-        if name in model.outputs:
-            return name
-    raise InputError(f"the model has no output {' or '.join(names)}")
+    found = model.catalogue.names(f"{part}.{quantity}", kind="output", corner=corner)
+    if not found:
+        raise InputError("the model has no output "
+                         f"{signal_name(f'{part}.{quantity}', corner=corner)}")
+    return found[0]
 
 
 def derivative_signal(model: LinearModel, output: str) -> Signal:

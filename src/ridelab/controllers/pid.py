@@ -59,7 +59,7 @@ def _measured(model: LinearModel, measurement: str, corner: str) -> Signal:
     if measurement == "body.v":
         return body_velocity(model, corner)
     if measurement in _MEASURED:
-        part, qty = measurement.split(".")
+        part, _, qty = measurement.partition(".")  # a quantity of _MEASURED: part.what
         return {corner_output(model, part, qty, corner): 1.0}
     return {model.outputs[model.output_index(measurement)]: 1.0}
 

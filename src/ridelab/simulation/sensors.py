@@ -197,7 +197,7 @@ def look_ahead(inputs: Any, wheels: Sequence[Any], distance: float,
     two = len({w.track for w in wheels}) > 1
     out = {}
     for name in names:
-        track = name.split(".")[1] if name.count(".") == 2 else ""
+        track = describe(name).corner  # road.<track>.ahead, road.ahead: ""
         side = {"l": "left", "r": "right", "": None}.get(track)
         rows = [i for i, w in enumerate(wheels) if (side is None or w.track == side)]
         if not rows or (track and not two) or (not track and two):
