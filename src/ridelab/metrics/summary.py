@@ -24,7 +24,7 @@ from .comfort import comfort_label, evaluate_comfort, vdv, weighted_signal
 from .ride import actuator_metrics, tire_load_metrics, travel_metrics
 from .weighting import check_sample_rate
 
-__all__ = ["Metric", "passenger_comfort", "summarize"]
+__all__ = ["Metric", "metric_parts", "passenger_comfort", "summarize"]
 
 
 @dataclass(frozen=True)
@@ -38,6 +38,25 @@ class Metric:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dict."""
         return asdict(self)
+
+
+def metric_parts(metric: str) -> tuple[str, str, str]:
+    """The statistic, the signal (or location) and the weighting of a metric's name (module
+    docstring): the one reader of metric names.
+
+    Parameters
+    ----------
+    metric : str
+        a metric name, e.g. ``aw.seat.fl.a@Wk``.
+
+    Examples
+    --------
+    >>> metric_parts("aw.seat.fl.a@Wk"), metric_parts("travel_used.fl")
+    (('aw', 'seat.fl.a', 'Wk'), ('travel_used', 'fl', ''))
+    """
+    head, _, weighting = metric.partition("@")
+    statistic, _, signal = head.partition(".")
+    return statistic, signal, weighting
 
 
 def _comfort(result: Any, fs: float) -> list[Metric]:

@@ -14,6 +14,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 
 from ..compare import BUMP, CompareRow, compare, design_controller
+from ..metrics.summary import metric_parts
 from ..simulation import simulate
 from ..vehicle import preset
 from .common import PaperOutput
@@ -27,7 +28,7 @@ SHORT_BUMP = "bump:height=0.05,length=2.0,start=2.0"
 def _peak_rows(rows: Sequence[CompareRow]) -> list[dict[str, object]]:
     table: dict[str, dict[str, object]] = {}
     for r in rows:
-        if r.metric in PEAKS or r.metric.startswith(("rms.", "aw.", "mean_power")):
+        if r.metric in PEAKS or metric_parts(r.metric)[0] in ("rms", "aw", "mean_power"):
             entry = table.setdefault(r.metric, {"metric": r.metric, "unit": r.unit})
             entry[r.controller] = r.value
             if r.change_pct is not None:

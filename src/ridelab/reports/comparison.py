@@ -11,7 +11,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..analysis import modes
-from ..metrics.summary import summarize
+from ..catalogue import describe
+from ..metrics.summary import metric_parts, summarize
 from .html import Report
 from .simulation import comfort_figure
 
@@ -25,8 +26,9 @@ def change_figure(rows: list, *, title: str = "") -> plt.Figure:
     """Change against passive [%] of the key metrics, grouped by controller."""
     ctrls = [c for c in dict.fromkeys(r.controller for r in rows) if c != "passive"]
     metrics = [m for m in _KEY if any(r.metric == m for r in rows)]
-    comfort = [r.metric for r in rows if r.metric.startswith("aw.")]
-    front = [m for m in dict.fromkeys(comfort) if ".fl." in m or ".rl." in m]
+    comfort = [r.metric for r in rows if metric_parts(r.metric)[0] == "aw"]
+    seat = {m: describe(metric_parts(m)[1]).seat for m in comfort}  # rows carry names only
+    front = [m for m in dict.fromkeys(comfort) if seat[m] in ("fl", "rl")]  # the left seats
     metrics += front[:4] or list(dict.fromkeys(comfort))[:4]
     cell = {(r.controller, r.metric): r.change_pct for r in rows}
     fig, ax = plt.subplots(figsize=(8.5, 0.42 * len(metrics) * max(1, len(ctrls)) / 2 + 2.0))

@@ -13,7 +13,7 @@ import numpy as np
 from ..analysis import frequency_response, modes
 from ..fileio import as_path
 from ..metrics.comfort import COMFORT_BANDS
-from ..metrics.summary import summarize
+from ..metrics.summary import metric_parts, summarize
 from .figures import plot_frequency_responses, plot_time_histories
 from .html import Report
 
@@ -23,7 +23,7 @@ __all__ = ["comfort_figure", "simulation_report"]
 def comfort_figure(metrics: list, *, title: str = "") -> plt.Figure:
     """Weighted RMS accelerations as bars, under the (overlapping) ISO 2631-1 comfort-reaction
     bands of Annex C drawn as a strip on top."""
-    rows = [m for m in metrics if m.metric.startswith("aw.")]
+    rows = [m for m in metrics if metric_parts(m.metric)[0] == "aw"]
     top = max([m.value for m in rows] + [0.7]) * 1.15
     fig, (bands, ax) = plt.subplots(2, 1, sharex=True, figsize=(7.5, 0.3 * len(rows) + 2.6),
                                     gridspec_kw={"height_ratios": [1.4, max(len(rows), 2)]})
