@@ -31,8 +31,35 @@ from .law_kinds import LAW_LINEAR, LAW_PASSIVE
 if TYPE_CHECKING:
     from .linear import LinearModel
 
-__all__ = ["Controller", "KernelController", "as_kernel_controller", "discretise_linear",
-           "pack_linear", "passive_kernel"]
+__all__ = ["STATE_PREFIX", "Controller", "KernelController", "as_kernel_controller",
+           "discretise_linear", "measured_state", "pack_linear", "passive_kernel",
+           "state_measurement"]
+
+#: prefix of a measurement name that reads a model state itself: ``state:body.z``
+STATE_PREFIX = "state:"
+
+
+def state_measurement(state: str) -> str:
+    """The measurement name that reads a model state directly: ``body.z`` -> ``state:body.z``.
+
+    Parameters
+    ----------
+    state : str
+        a state name of the model.
+    """
+    return f"{STATE_PREFIX}{state}"
+
+
+def measured_state(measurement: str) -> str | None:
+    """The state a measurement reads itself (``state:body.z`` -> ``body.z``), or None for a
+    measurement of a model output (the inverse of `state_measurement`).
+
+    Parameters
+    ----------
+    measurement : str
+        a measurement a controller declares.
+    """
+    return measurement[len(STATE_PREFIX):] if measurement.startswith(STATE_PREFIX) else None
 
 
 @runtime_checkable

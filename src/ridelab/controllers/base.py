@@ -16,7 +16,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import InputError
-from ..hook import Controller, KernelController, discretise_linear, pack_linear
+from ..hook import (
+    STATE_PREFIX,
+    Controller,
+    KernelController,
+    discretise_linear,
+    pack_linear,
+    state_measurement,
+)
 from ..law_kinds import LAW_LINEAR
 
 if TYPE_CHECKING:
@@ -34,22 +41,8 @@ __all__ = [
     "static_controller",
 ]
 
-#: prefix of a measurement name that reads a model state itself: ``state:body.z``
-STATE_PREFIX = "state:"
-
 #: the rate the simulator runs a controller at unless the controller says otherwise [s]
 DEFAULT_SAMPLE_TIME = 1e-3
-
-
-def state_measurement(state: str) -> str:
-    """The measurement name that reads a model state directly: ``body.z`` -> ``state:body.z``.
-
-    Parameters
-    ----------
-    state : str
-        a state name of the model.
-    """
-    return f"{STATE_PREFIX}{state}"
 
 
 def _matrix(value: Any, shape: tuple[int, int], key: str, where: str) -> np.ndarray:

@@ -7,8 +7,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ComputationError, InputError
+from ..hook import measured_state
 from ..linear import LinearModel, unknown_name
-from .base import STATE_PREFIX, Controller, LinearController
+from .base import Controller, LinearController
 
 __all__ = [
     "STABILITY_MARGIN",
@@ -44,8 +45,8 @@ def measurement_rows(model: LinearModel, names: tuple[str, ...], *,
     nx, nu = len(model.states), len(model.inputs)
     x_rows, input_rows = np.zeros((len(names), nx)), np.zeros((len(names), nu))
     for row, name in enumerate(names):
-        if name.startswith(STATE_PREFIX):
-            state = name[len(STATE_PREFIX):]
+        state = measured_state(name)
+        if state is not None:
             if state not in model.states:
                 error = unknown_name("state", state, model.states)
                 raise InputError(str(error), where=where)

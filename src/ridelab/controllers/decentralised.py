@@ -19,6 +19,7 @@ import scipy.linalg
 
 from ..catalogue import describe, signal_name
 from ..errors import InputError
+from ..hook import measured_state
 from ..params.vehicle import parse_vehicle
 from ..units import G
 from .base import DEFAULT_SAMPLE_TIME, LinearController
@@ -55,8 +56,9 @@ def _rename(name: str, corner: str) -> str:
     """A quarter-car signal as the same signal at a corner of the whole car."""
     if name in _STATES:
         return _STATES[name].format(c=corner)
-    if name.startswith("state:"):
-        raise InputError(f"the quarter car's state {name[6:]!r} has no counterpart at a corner")
+    state = measured_state(name)
+    if state is not None:
+        raise InputError(f"the quarter car's state {state!r} has no counterpart at a corner")
     return signal_name(describe(name).quantity, corner=corner)  # a quarter car's: no corner
 
 

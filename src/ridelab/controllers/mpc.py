@@ -270,7 +270,9 @@ class MPC:
     @property
     def measurements(self) -> tuple[str, ...]:
         """What it reads: every state (``state:<name>``); the road at the wheels besides."""
-        return tuple(f"state:{x}" for x in self.model.states)
+        from ..hook import state_measurement
+
+        return tuple(state_measurement(x) for x in self.model.states)
 
     def reset(self) -> None:
         """Forget the warm start and the statistics (a new run)."""

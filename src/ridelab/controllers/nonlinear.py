@@ -35,7 +35,7 @@ import numpy as np
 
 from ..catalogue import signal_name
 from ..errors import InputError
-from ..hook import KernelController
+from ..hook import KernelController, state_measurement
 from ..law_kinds import HEADER
 from ..linear import LinearModel
 from ..params.schema import SuspensionParams
@@ -189,7 +189,7 @@ def derivative_signal(model: LinearModel, output: str) -> Signal:
         raise InputError(f"{output!r} is not a displacement output: its rate is not a state "
                          "combination")
     row = model.C[i] @ model.A
-    return {f"state:{model.states[j]}": float(row[j])
+    return {state_measurement(model.states[j]): float(row[j])
             for j in np.flatnonzero(np.abs(row) > 1e-12 * np.max(np.abs(row)))}
 
 

@@ -29,7 +29,7 @@ from numba.extending import overload
 from ..catalogue import Signal, describe, signal_name
 from ..elements import MOUNTS, lift_off, placed_curves
 from ..errors import InputError
-from ..hook import KernelController
+from ..hook import KernelController, measured_state
 from ..linear import LinearModel
 from ..params.vehicle import Corner
 from .kernel import ACT_FORCE, ACT_SEMI, ACT_VELOCITY
@@ -184,12 +184,13 @@ class Rows:
         ----------
         name : str
         """
-        if name.startswith("state:"):
+        state = measured_state(name)
+        if state is not None:
             cx = np.zeros(len(self.model.states))
             try:
-                cx[self.model.states.index(name[6:])] = 1.0
+                cx[self.model.states.index(state)] = 1.0
             except ValueError:
-                raise InputError(f"unknown state {name[6:]!r} in measurement {name!r}") from None
+                raise InputError(f"unknown state {state!r} in measurement {name!r}") from None
             return cx, np.zeros(self.split.iexo.size), np.zeros(self.split.iheld.size)
         i = self.model.output_index(name)
         d = self.model.D[i]

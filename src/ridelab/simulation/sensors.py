@@ -33,6 +33,7 @@ import numpy as np
 
 from ..catalogue import describe
 from ..errors import InputError
+from ..hook import measured_state
 from ..linear import LinearModel
 
 __all__ = ["Sensors", "ahead_name", "equip", "is_look_ahead", "look_ahead", "parse_sensors",
@@ -233,8 +234,9 @@ def _augment(model: LinearModel, inputs: Sequence[str], outputs: Sequence[tuple[
 
 
 def _unit(model: LinearModel, measurement: str) -> str:
-    if measurement.startswith("state:"):
-        return model.units.get(measurement[6:], "")
+    state = measured_state(measurement)
+    if state is not None:
+        return model.units.get(state, "")
     return model.units.get(measurement, "m" if is_look_ahead(measurement) else "")
 
 
@@ -296,9 +298,10 @@ def equip(model: LinearModel, controller: Any, exogenous: Mapping[str, np.ndarra
         name = sensor_name(m)
         new_inputs.append(name + ".noise")
         exo[name + ".noise"] = np.repeat(std * draws[:, j] + bias, every)[: time.size].copy()
-        if m.startswith("state:"):
+        state = measured_state(m)
+        if state is not None:
             c = np.zeros(model.A.shape[0])
-            c[model.states.index(m[6:])] = 1.0
+            c[model.states.index(state)] = 1.0
             d = np.zeros(width)
         elif m in model.outputs:
             i = model.output_index(m)
