@@ -18,7 +18,7 @@ from ridelab.roads import parse_road, wheel_inputs
 from ridelab.simulation import engine, signals, simulate_inputs, time_grid, vehicle_wheels
 from ridelab.simulation.discrete import _phi_functions, discretize, discretize_modal
 from ridelab.simulation.kernel import run
-from ridelab.simulation.linear_kernel import groups_of
+from ridelab.simulation.linear_kernel import linear_history
 from ridelab.simulation.packing import Split
 
 ROUND_OFF = 1e-11  # relative: different summation orders of the same exact recursion
@@ -72,17 +72,6 @@ def test_phi_functions_agree_across_the_series_boundary():
     assert_allclose(p2[~big], 0.5 + z[~big] / 6, rtol=1e-12)
 
 
-@pytest.mark.parametrize("threads", [1, 2, 3, 7])
-def test_state_groups_never_split_a_complex_pair(threads):
-    p = _prepared("sedan", linear=True)
-    cuts = groups_of(p.partner, threads)
-    assert cuts[0] == 0
-    assert cuts[-1] == p.partner.size
-    assert np.all(np.diff(cuts) >= 0)
-    for c in cuts[1:-1]:
-        assert p.partner[c - 1] != c  # the state before a cut is not paired with the one after
-
-
 def _prepared(name, *, linear, road="iso8608:C,seed=4", duration=3.0, **changes):
     car = ridelab.preset(name)
     if changes:
@@ -99,7 +88,7 @@ def _general(p):
     return Z
 
 
-def test_parallel_linear_kernel_equals_the_general_kernel():
+def test_linear_kernel_equals_the_general_kernel():
     p = _prepared("sedan", linear=True)
     assert p.partner.size  # the modal path
     Z = np.empty_like(_general(p))
@@ -142,7 +131,7 @@ def test_an_element_that_acts_at_once_skips_the_linear_stretch(monkeypatch):
     _, lo, hi = engine._engagement(p)
     assert np.any(lo >= hi)
     called = []
-    monkeypatch.setattr(engine, "run_linear", lambda *a: called.append(a))
+    monkeypatch.setattr(engine, "linear_pass", lambda *a: called.append(a))
     Z = np.empty((p.time.size, p.width))
     assert engine._run(p, Z) == -1
     assert not called
@@ -152,8 +141,8 @@ def test_an_element_that_acts_at_once_skips_the_linear_stretch(monkeypatch):
     rows, lo, hi = engine._engagement(p)
     args = p.kernel_args()
     ref = np.empty_like(Z)
-    bad, first = engine.run_linear(args["phi"], args["partner"], groups_of(p.partner, 2),
-                                   args["ga"], args["gb"], p.E, p.x0, rows, lo, hi, ref)
+    bad, first = linear_history(args["phi"], args["partner"], args["ga"], args["gb"], p.E,
+                                p.x0, rows, lo, hi, ref)
     assert bad == -1
     assert 0 <= first <= 2
     k0 = max(first - 1, 0)

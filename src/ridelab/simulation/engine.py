@@ -14,7 +14,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import numba
 import numpy as np
 import scipy.linalg
 
@@ -30,7 +29,7 @@ from ..params.vehicle import VehicleParams
 from ._pool import empty_history, return_when_collected
 from .discrete import Discretization, discretize, discretize_modal, warn_if_coarse
 from .kernel import ACT_SEMI, run
-from .linear_kernel import groups_of, linear_history, run_linear
+from .linear_kernel import linear_pass, scan_steps
 from .packing import (
     CORRECTIONS,
     ROW_ARRAYS,
@@ -88,8 +87,10 @@ def _check_time(time: np.ndarray) -> float:
 
 
 def _exo_matrix(model: LinearModel, split: Split, nt: int,
-                exogenous: Mapping[str, np.ndarray]) -> np.ndarray:
+                exogenous: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """The kernel's input matrix (nt, ne), and the columns given (the others are zero)."""
     E = np.zeros((nt, len(split.exo)))
+    given = []
     for name, values in exogenous.items():
         if name not in split.exo:
             raise InputError(f"{name!r} is not an exogenous input of this model (its inputs: "
@@ -102,7 +103,8 @@ def _exo_matrix(model: LinearModel, split: Split, nt: int,
         if not np.isfinite(arr.sum()) and not np.all(np.isfinite(arr)):
             raise InputError(f"input {name!r} has NaN or Inf values", where="inputs")
         E[:, split.exo.index(name)] = arr
-    return E
+        given.append(split.exo.index(name))
+    return E, np.array(sorted(given), dtype=np.int64)
 
 
 def _check_stop_stability(phi: np.ndarray, gh: np.ndarray, arrays: Mapping[str, Any],
@@ -145,6 +147,7 @@ class Prepared:
     partner: np.ndarray
     T: np.ndarray | None = None
     stops: tuple[tuple[int, float], ...] = ()
+    given: np.ndarray | None = None  # the columns of E given (the others are zero); None: all
 
     def kernel_args(self) -> dict[str, Any]:
         """The kernel's arguments (`ridelab.simulation.kernel.run`) but ``z_out``."""
@@ -180,7 +183,7 @@ def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.nda
     time = np.asarray(time, dtype=float)
     dt = _check_time(time)
     split = Split.of(model)
-    E = _exo_matrix(model, split, time.size, exogenous)
+    E, given = _exo_matrix(model, split, time.size, exogenous)
     rows = Rows(model, split)
     corners = {c.name: c for c in params.corners} if params else None
     if corners is None and model.catalogue.elements_of(CORRECTIONS):
@@ -203,7 +206,7 @@ def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.nda
         for name in ROW_ARRAYS:
             arrays[name] = np.ascontiguousarray(arrays[name] @ T)
         p = Prepared(model, time, split, E, disc.phi, disc.g1, disc.g2, disc.gh,
-                     np.linalg.solve(T, state), arrays, ctrl.name, partner, T, stops)
+                     np.linalg.solve(T, state), arrays, ctrl.name, partner, T, stops, given)
         _check_stop_stability(p.phi, p.gh, arrays, dt)
         check_sampled_loop(p.phi, p.gh, arrays, ctrl, dt)
         return p
@@ -211,7 +214,7 @@ def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.nda
     _check_stop_stability(disc.phi, disc.gh, arrays, dt)
     check_sampled_loop(disc.phi, disc.gh, arrays, ctrl, dt)
     return Prepared(model, time, split, E, disc.phi, disc.g1, disc.g2, disc.gh, state, arrays,
-                    ctrl.name, np.zeros(0, np.int64), None, stops)
+                    ctrl.name, np.zeros(0, np.int64), None, stops, given)
 
 
 _MAX_MODAL_COND = 1e6  # above this the modal transform loses more than 1e-10 of accuracy
@@ -317,12 +320,18 @@ def simulate_inputs(model: LinearModel, time: np.ndarray,
         _check_outputs(model, names)
     p = prepare(model, time, exogenous, params=params, controller=kernel_form, x0=x0)
     Z = empty_history((p.time.size, p.width))
-    bad = run_stepped(p, Z, stepped) if stepped is not None else _run(p, Z)
     W = p.W
+    tally = _Tally.of(p, W)
+    if stepped is not None:
+        bad = run_stepped(p, Z, stepped)
+        if bad < 0:
+            tally.fold(Z, 0, p.time.size)
+    else:
+        bad = _run(p, Z, tally)
     if bad >= 0:
         with np.errstate(invalid="ignore", over="ignore"):
             _report_non_finite(model, W @ Z[bad], p.time, bad)
-    lift_off = _scan(p, W, Z)
+    lift_off = _scan(p, tally)
     meta = {"vehicle": model.name, "dt": float(p.time[1] - p.time[0]),
             "duration": float(p.time[-1]), "controller": p.controller, "ridelab": __version__,
             **(metadata or {}), "wheel_lift_off": lift_off}
@@ -352,33 +361,39 @@ def _check_outputs(model: LinearModel, names: Sequence[str]) -> None:
         seen.add(name)
 
 
-def _run(p: Prepared, Z: np.ndarray) -> int:
-    """Run the kernel into the history ``Z``; return the first non-finite step, or -1.
+def _run(p: Prepared, Z: np.ndarray, tally: _Tally | None = None) -> int:
+    """Run the kernel into the history ``Z``; return the first non-finite step, or -1. The
+    steps of a finite run are folded into ``tally`` (the run's checks, `_scan`).
 
     Without a commanded actuator the run is linear until a nonlinear element engages (a tyre
-    leaves the ground, a bump stop is reached): the parallel modal kernel runs it, and the
-    general kernel takes over from the step before the first engagement, if there is one.
+    leaves the ground, a bump stop is reached): the modal kernel runs it (`linear_pass`, one
+    thread: no parallel region whose idle thread must be woken and joined, nor spinning
+    threads left behind), and the general kernel takes over from the step before the first
+    engagement, if there is one.
     """
+    tally = tally if tally is not None else _Tally.of(p, p.W)
     args = p.kernel_args()
-    if not (p.partner.size and p.arrays["cmd_act"].size == 0):
-        return run(**args, z_out=Z)
-    rows, lo, hi = _engagement(p)
-    if np.any(lo >= hi):  # an element that acts at once (a table damper): no linear stretch
-        return run(**args, z_out=Z)
-    cuts = groups_of(p.partner, numba.get_num_threads())
-    if cuts.size == 2:  # one group (a small model): no parallel region, whose idle thread
-        # must still be woken and joined, a time slice each on a busy machine (the same sums)
-        bad, first = linear_history(args["phi"], args["partner"], args["ga"], args["gb"], p.E,
-                                    p.x0, rows, lo, hi, Z)
-    else:
-        bad, first = run_linear(args["phi"], args["partner"], cuts, args["ga"], args["gb"],
-                                p.E, p.x0, rows, lo, hi, Z)
-    if first < 0 or 0 <= bad < first:
-        return bad
-    k0 = max(first - 1, 0)
+    nt = p.time.size
+    k0 = 0
+    if p.partner.size and p.arrays["cmd_act"].size == 0:
+        rows, lo, hi = _engagement(p)
+        if not np.any(lo >= hi):  # else an element acts at once (a table damper)
+            given = np.arange(p.E.shape[1]) if p.given is None else p.given
+            bad, first = linear_pass(args["phi"], args["partner"], args["ga"], args["gb"],
+                                     p.E, given, p.x0, rows, lo, hi, tally.counted_t,
+                                     tally.floor, tally.sampled_t, tally.count, tally.peak, Z)
+            if first < 0:
+                return bad
+            k0 = max(first - 1, 0)
+            # steps before ``first`` are folded; the general kernel rewrites k0 alike
+            tally.start = first
     nx = p.phi.shape[0]
-    bad = run(**{**args, "E": p.E[k0:], "x0": Z[k0, :nx].copy()}, z_out=Z[k0:])
-    return bad + k0 if bad >= 0 else -1
+    x0 = Z[k0, :nx].copy() if k0 else args["x0"]
+    bad = run(**{**args, "E": p.E[k0:], "x0": x0}, z_out=Z[k0:])
+    if bad >= 0:
+        return bad + k0
+    tally.fold(Z, tally.start, nt)
+    return -1
 
 
 def _engagement(p: Prepared) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -411,61 +426,90 @@ _REACH, _ROAD_FACTOR = 10.0, 10.0
 #: suspension travel beyond this many travel limits (plus the road's reach) has gone through
 #: the bump stops
 _THROUGH_STOPS = 3.0
-_STRIDE = 16  # steps between the plausibility scan's samples (a runaway lasts longer)
 
 
-def _scan(p: Prepared, W: np.ndarray, Z: np.ndarray) -> dict[str, float]:
-    """Scan a finite run: refuse a physically impossible state (a body, wheel or suspension
-    displacement [m] beyond ``10 m + 10 max |road|``, a suspension travel beyond three travel
-    limits plus the road's reach: only an unstable loop or a far too coarse step gets there;
-    every ``_STRIDE``-th step), and return the share of the steps each tyre spends off the
-    ground (total load <= 0), by corner (``""`` for a one-corner model), whatever outputs
-    were asked for."""
-    model, nx, ne = p.model, p.phi.shape[0], p.split.iexo.size
-    heights = set(model.catalogue.names("road.z", kind="input"))
-    roads = [i for i, n in enumerate(p.split.exo) if n in heights]
-    reach = float(np.max(np.abs(p.E[:, roads]), initial=0.0)) if roads else 0.0
-    names = [s.name for s in model.catalogue.find(kind="output")
-             if s.unit == "m" and s.part in ("body", "wheel", "susp")]
-    rows = [W[model.output_index(n)] for n in names]
-    bounds = [_REACH + _ROAD_FACTOR * reach] * len(names)
-    a = p.arrays
-    for i, limit in p.stops:  # travel rows of the corners with bump stops
-        row = np.zeros(p.width)
-        row[:nx], row[nx: nx + ne] = a["bs_rows"][i], a["bs_de"][i]
-        element = model.catalogue.element_of_input(p.split.held[int(a["bs_h"][i])])
-        names.append(element.reads["travel"] if element is not None else "susp.travel")
-        rows.append(row)
-        bounds.append(_THROUGH_STOPS * limit + reach)
-    if rows:
-        R = np.ascontiguousarray(np.array(rows).T)
+class _Tally:
+    """The checks a run folds over its history (`linear_kernel.scan_steps`), a stretch of
+    steps at a time: the steps each tyre spends off the ground, and the peaks of the
+    displacements that tell a physically impossible state (`_scan`)."""
+
+    def __init__(self, counted: list[np.ndarray], floor: list[float], corners: list[str],
+                 sampled: list[np.ndarray], bounds: list[float], names: list[str],
+                 width: int) -> None:
+        self.counted_t = np.ascontiguousarray(np.array(counted).reshape(-1, width).T)
+        self.floor = np.array(floor, dtype=float)
+        self.corners = corners
+        self.sampled_t = np.ascontiguousarray(np.array(sampled).reshape(-1, width).T)
+        self.bounds = np.array(bounds, dtype=float)
+        self.names = names
+        self.count = np.zeros(len(corners), np.int64)
+        self.peak = np.zeros(len(names))
+        self.start = 0  # the first step not yet folded
+
+    @classmethod
+    def of(cls, p: Prepared, W: np.ndarray) -> _Tally:
+        """The checks of a prepared run whose outputs are the rows ``W`` on its history."""
+        model, nx, ne = p.model, p.phi.shape[0], p.split.iexo.size
+        heights = set(model.catalogue.names("road.z", kind="input"))
+        roads = [i for i, n in enumerate(p.split.exo) if n in heights]
+        reach = float(np.max(np.abs(p.E[:, roads]), initial=0.0)) if roads else 0.0
+        names = [s.name for s in model.catalogue.find(kind="output")
+                 if s.unit == "m" and s.part in ("body", "wheel", "susp")]
+        sampled = [W[model.output_index(n)] for n in names]
+        bounds = [_REACH + _ROAD_FACTOR * reach] * len(names)
+        a = p.arrays
+        for i, limit in p.stops:  # travel rows of the corners with bump stops
+            row = np.zeros(p.width)
+            row[:nx], row[nx: nx + ne] = a["bs_rows"][i], a["bs_de"][i]
+            element = model.catalogue.element_of_input(p.split.held[int(a["bs_h"][i])])
+            names.append(element.reads["travel"] if element is not None else "susp.travel")
+            sampled.append(row)
+            bounds.append(_THROUGH_STOPS * limit + reach)
+        on = {}
+        for j, o in zip(a["tyre_h"], a["tyre_on"], strict=True):
+            tyre = model.catalogue.element_of_input(p.split.held[int(j)])
+            if o and tyre is not None:
+                on[tyre.corner] = nx + ne + int(j)
+        counted, floor, corners = [], [], []
+        for total in model.derived_catalogue.find("tire.total_load", kind="derived"):
+            column = on.get(total.corner)
+            if column is not None:
+                # the unilateral tyre's correction is positive exactly while the wheel is
+                # off: minus it is <= the largest negative number
+                row = np.zeros(p.width)
+                row[column] = -1.0
+                counted.append(row)
+                floor.append(-5e-324)
+            else:  # total load = load + static <= 0
+                counted.append(W[model.output_index(total.sources[0])])
+                floor.append(-float(model.static[total.static]))
+            corners.append(total.corner)
+        return cls(counted, floor, corners, sampled, bounds, names, p.width)
+
+    def fold(self, Z: np.ndarray, k0: int, k1: int) -> None:
+        """Fold the steps ``k0 .. k1 - 1`` of the history ``Z``."""
         with np.errstate(invalid="ignore", over="ignore"):
-            peak = np.max(np.abs(Z[::_STRIDE] @ R), axis=0)
-        over = np.flatnonzero(peak > np.array(bounds))
-        if over.size:
-            i = int(over[np.argmax(peak[over] / np.array(bounds)[over])])
-            raise ComputationError(
-                f"the simulation reached a physically impossible state: {names[i]} = "
-                f"{peak[i]:.4g} m, beyond {bounds[i]:.4g} m (controller {p.controller}); the "
-                "closed loop may be unstable or dt too coarse")
-    lifted = {}
-    on = {}
-    for j, o in zip(a["tyre_h"], a["tyre_on"], strict=True):
-        tyre = model.catalogue.element_of_input(p.split.held[int(j)])
-        if o and tyre is not None:
-            on[tyre.corner] = nx + ne + int(j)
-    for total in model.derived_catalogue.find("tire.total_load", kind="derived"):
-        column = on.get(total.corner)
-        if column is not None:
-            # the unilateral tyre's correction is non-zero exactly while the wheel is off
-            count = np.count_nonzero(Z[:, column])
-        else:
-            static = float(model.static[total.static])
-            count = np.count_nonzero(Z @ W[model.output_index(total.sources[0])] + static
-                                     <= 0.0)
-        if count:
-            lifted[total.corner] = float(count / Z.shape[0])
-    return lifted
+            scan_steps(Z, k0, k1, self.counted_t, self.floor, self.sampled_t, self.count,
+                       self.peak)
+
+
+def _scan(p: Prepared, tally: _Tally) -> dict[str, float]:
+    """Judge a finite run by its checks (`_Tally`): refuse a physically impossible state (a
+    body, wheel or suspension displacement [m] beyond ``10 m + 10 max |road|``, a suspension
+    travel beyond three travel limits plus the road's reach: only an unstable loop or a far
+    too coarse step gets there; every 16th step, `linear_kernel.SCAN_STRIDE`), and return
+    the share of the steps each tyre spends off the ground (total load <= 0), by corner
+    (``""`` for a one-corner model), whatever outputs were asked for."""
+    peak, bounds = tally.peak, tally.bounds
+    over = np.flatnonzero(peak > bounds)
+    if over.size:
+        i = int(over[np.argmax(peak[over] / bounds[over])])
+        raise ComputationError(
+            f"the simulation reached a physically impossible state: {tally.names[i]} = "
+            f"{peak[i]:.4g} m, beyond {bounds[i]:.4g} m (controller {p.controller}); the "
+            "closed loop may be unstable or dt too coarse")
+    steps = p.time.size
+    return {c: float(n / steps) for c, n in zip(tally.corners, tally.count, strict=True) if n}
 
 
 def derived_signals(model: LinearModel) -> dict[str, tuple[str, ...]]:

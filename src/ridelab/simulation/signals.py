@@ -142,22 +142,27 @@ class Signals(MutableMapping[str, np.ndarray]):
         return name in self._values or name in self._rows or name in self._derived
 
     def _needed(self, names: Iterable[str]) -> list[str]:
-        """``names`` and their sources, sources first, leaving out those already computed."""
+        """``names`` and their sources, sources first, leaving out those already computed.
+
+        A method rather than a recursive closure: a closure that calls itself is a reference
+        cycle holding ``self``, so the history went back to the pool only when the cyclic
+        collector ran, and the next run of the same size mapped and first-touched fresh
+        memory instead (40-250 ms for the sedan's 11 MB at load).
+        """
         out: list[str] = []
-
-        def visit(name: str) -> None:
-            if name in self._values or name in out:
-                return
-            if name in self._derived:
-                for source in self._derived[name][0]:
-                    visit(source)
-            elif name not in self._rows:
-                raise unknown_name("signal", name, self._order)
-            out.append(name)
-
         for name in names:
-            visit(name)
+            self._visit(name, out)
         return out
+
+    def _visit(self, name: str, out: list[str]) -> None:
+        if name in self._values or name in out:
+            return
+        if name in self._derived:
+            for source in self._derived[name][0]:
+                self._visit(source, out)
+        elif name not in self._rows:
+            raise unknown_name("signal", name, self._order)
+        out.append(name)
 
     def statistics(self, names: Sequence[str]) -> tuple[dict[str, float], dict[str, float]]:
         """Peak |value| and RMS of each signal ``names`` [signal units]. Outputs not yet
