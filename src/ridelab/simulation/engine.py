@@ -339,7 +339,10 @@ def simulate_inputs(model: LinearModel, time: np.ndarray,
         meta["solver"] = stepped.report()
     if noise is not None:
         meta["sensors"] = noise.spec
-    signals = _signals(model, names, W, Z, p.split, p.time)
+    nx = p.phi.shape[0]
+    given = np.arange(p.split.iexo.size) if p.given is None else p.given
+    live = np.concatenate([np.arange(nx), nx + given]) if tally.linear else None
+    signals = _signals(model, names, W, Z, p.split, p.time, live)
     if names is not None:
         signals.compute(names)
     return SimResult(p.time, signals, _units(model, signals), meta,
@@ -383,6 +386,7 @@ def _run(p: Prepared, Z: np.ndarray, tally: _Tally | None = None) -> int:
                                      p.E, given, p.x0, rows, lo, hi, tally.counted_t,
                                      tally.floor, tally.sampled_t, tally.count, tally.peak, Z)
             if first < 0:
+                tally.linear = bad < 0
                 return bad
             k0 = max(first - 1, 0)
             # steps before ``first`` are folded; the general kernel rewrites k0 alike
@@ -445,6 +449,7 @@ class _Tally:
         self.count = np.zeros(len(corners), np.int64)
         self.peak = np.zeros(len(names))
         self.start = 0  # the first step not yet folded
+        self.linear = False  # the whole run was linear: the held inputs stayed zero
 
     @classmethod
     def of(cls, p: Prepared, W: np.ndarray) -> _Tally:
@@ -526,10 +531,11 @@ def derived_signals(model: LinearModel) -> dict[str, tuple[str, ...]]:
 
 
 def _signals(model: LinearModel, names: Sequence[str] | None, W: np.ndarray, Z: np.ndarray,
-             split: Split, time: np.ndarray) -> Signals:
+             split: Split, time: np.ndarray, live: np.ndarray | None = None) -> Signals:
     """The run's signals, computed from the history on demand: outputs, the exogenous inputs,
     and the derived actuator power and energy and total tyre loads. With ``names`` only those
-    are listed; every other one can still be asked for by name (``res["road.z"]``)."""
+    are listed; every other one can still be asked for by name (``res["road.z"]``). ``live``:
+    the history's columns that may be non-zero (None: all)."""
     rows = {n: W[i] for i, n in enumerate(model.outputs)}
     nx = len(model.states)
     for i, n in enumerate(split.exo):  # the inputs: columns of the history
@@ -548,7 +554,7 @@ def _signals(model: LinearModel, names: Sequence[str] | None, W: np.ndarray, Z: 
         else:
             raise ValueError(f"derived signal {sig.name}: unknown rule {sig.rule!r}")
     signals = Signals(history=Z, rows=rows, derived=derived,
-                      shown=None if names is None else list(names))
+                      shown=None if names is None else list(names), live=live)
     return_when_collected(signals, Z)  # nothing else holds the history
     return signals
 

@@ -6,6 +6,11 @@ it, so the signals asked for together come out of one matrix product, and the on
 for cost nothing. Derived signals (actuator power and energy, total tyre loads) follow from
 their sources. Signals given as arrays (road inputs, a manoeuvre's speed) are stored as they
 are.
+
+Statistics fold on one thread, a block of steps at a time: the 103 outputs of the sedan's 20 s
+are about 5 ms of products, and a parallel region's second thread must be woken and joined (a
+time slice on a busy machine; 2-3x the single-thread time at load 6), and with numba's default
+OpenMP layer it spins afterwards, taking a core from the next run.
 """
 
 from __future__ import annotations
@@ -45,22 +50,20 @@ def fold_statistics(Z, Wt, k0, k1, peak, sumsq):  # pragma: no cover - compiled
         _fold(block_values(Z, b, n, Wt, Yt), n, peak, sumsq)
 
 
-@nb.njit(parallel=True, cache=True)
-def _peak_and_sum_of_squares(Wt, Z, groups, peak, sumsq):  # pragma: no cover - compiled
-    """`fold_statistics` over all steps, cut into ``groups`` runs of whole blocks folded on
-    separate threads, then merged."""
-    nt, m = Z.shape[0], Wt.shape[1]
-    blocks = (nt + BLOCK - 1) // BLOCK
-    part_peak = np.zeros((groups, m))
-    part_sum = np.zeros((groups, m))
-    for g in nb.prange(groups):
-        fold_statistics(Z, Wt, g * blocks // groups * BLOCK,
-                        min((g + 1) * blocks // groups * BLOCK, nt), part_peak[g], part_sum[g])
-    for g in range(groups):
-        for i in range(m):
-            a = part_peak[g, i]
-            peak[i] = a if (a > peak[i] or a != a) else peak[i]
-            sumsq[i] += part_sum[g, i]
+@nb.njit(cache=True)
+def _fold_live(Z, live, Wt, k0, k1, peak, sumsq):  # pragma: no cover - compiled
+    """`fold_statistics` of rows ``Wt`` (len(live), m) on the columns ``live`` of ``Z`` only
+    (the others are zero in this run): each block of steps gathered, then one product."""
+    m, n_live = Wt.shape[1], live.size
+    picked = np.empty((BLOCK, n_live))
+    Yt = np.empty((BLOCK, m))
+    for b in range(k0, k1, BLOCK):
+        n = min(BLOCK, k1 - b)
+        for k in range(n):
+            row = Z[b + k]
+            for j in range(n_live):
+                picked[k, j] = row[live[j]]
+        _fold(block_values(picked, 0, n, Wt, Yt), n, peak, sumsq)
 
 
 Derivation = tuple[tuple[str, ...], Callable[..., np.ndarray]]
@@ -82,14 +85,19 @@ class Signals(MutableMapping[str, np.ndarray]):
     shown : sequence of str, optional
         the names the signals list, in order (default every row, stored and derived signal);
         the others stay computable as sources of derived signals but are not listed.
+    live : ndarray of int, optional
+        the columns of ``history`` that may be non-zero (default all): the statistics
+        multiply only those.
     """
 
     def __init__(self, stored: MutableMapping[str, np.ndarray] | None = None, *,
                  history: np.ndarray | None = None,
                  rows: dict[str, np.ndarray] | None = None,
                  derived: dict[str, Derivation] | None = None,
-                 shown: Sequence[str] | None = None) -> None:
+                 shown: Sequence[str] | None = None,
+                 live: np.ndarray | None = None) -> None:
         self._values: dict[str, np.ndarray] = {}
+        self._live = live
         self._order: list[str] = []
         self._history = history
         self._rows = dict(rows or {})
@@ -176,11 +184,11 @@ class Signals(MutableMapping[str, np.ndarray]):
         peak, rms = {}, {}
         if streamed:
             Z = self._stored_history()
-            Wt = np.ascontiguousarray(np.array([self._rows[n] for n in streamed]).T)
+            live = np.arange(Z.shape[1]) if self._live is None else self._live
+            Wt = np.ascontiguousarray(np.array([self._rows[n][live] for n in streamed]).T)
             p, ss = np.zeros(len(streamed)), np.zeros(len(streamed))
-            groups = max(1, min(nb.get_num_threads(), Z.shape[0] // (4 * BLOCK)))
-            with np.errstate(invalid="ignore", over="ignore"):
-                _peak_and_sum_of_squares(Wt, Z, groups, p, ss)
+            with np.errstate(invalid="ignore", over="ignore"):  # one thread: see the module
+                _fold_live(Z, live, Wt, 0, Z.shape[0], p, ss)
             for i, n in enumerate(streamed):
                 peak[n], rms[n] = float(p[i]), float(np.sqrt(ss[i] / Z.shape[0]))
         for n in names:
