@@ -156,14 +156,15 @@ def require(nbytes: float, what: str, *, where: str, hint: str = "") -> None:
 
 
 def simulation_bytes(steps: float, *, states: int, exogenous: int, held: int,
-                     wheels: int, signals: int = 0) -> float:
+                     wheels: int, signals: int = 0, history: bool = True) -> float:
     """Peak bytes of a time simulation of ``steps`` steps.
 
     Per step, in float64: the time (1); each wheel's position, elevation, velocity and a
     temporary (4 per wheel); the speed profile, travelled distance and the road's own samples
     (4); the exogenous inputs twice
     (their named arrays and the kernel's input matrix); the kernel's history
-    ``[x, e, h]`` (states + exogenous + held); and ``signals`` output series kept at once
+    ``[x, e, h]`` (states + exogenous + held; none for a run in chunks, whose few chunk
+    buffers `FIXED` covers); and ``signals`` output series kept at once
     (computed outputs: the command line computes every signal for its summary and files);
     all times `MARGIN` for numpy's temporaries.
 
@@ -178,13 +179,17 @@ def simulation_bytes(steps: float, *, states: int, exogenous: int, held: int,
         wheels on the road.
     signals : int
         output series stored together.
+    history : bool
+        the whole history is held (False: a long run in chunks,
+        `ridelab.simulation.engine.chunked`).
 
     Returns
     -------
     float
         [bytes].
     """
-    per_step = 1 + 4 * wheels + 4 + 2 * exogenous + (states + exogenous + held) + signals
+    per_step = 1 + 4 * wheels + 4 + 2 * exogenous + signals + (
+        states + exogenous + held if history else 0)
     return float(steps) * FLOAT * per_step * MARGIN
 
 
@@ -212,7 +217,8 @@ def step_count(duration: float, dt: float) -> float:
     return float(round(ratio) + 1) if ratio < 2.0**52 else math.inf
 
 
-def step_bytes(car: Vehicle, *, linear: bool = False, keep: int | None = 0) -> float:
+def step_bytes(car: Vehicle, *, linear: bool = False, keep: int | None = 0,
+               history: bool = True) -> float:
     """Bytes a simulation of this vehicle holds per time step (`simulation_bytes`).
 
     Parameters
@@ -224,10 +230,18 @@ def step_bytes(car: Vehicle, *, linear: bool = False, keep: int | None = 0) -> f
         0: no output series kept (what `simulate` itself holds); n: n outputs kept with the
         road inputs, actuator power and energy and total tyre loads; None: every signal a
         result can give, as the command line keeps for its summary and files.
+    history : bool
+        the whole history is held (False: a long run in chunks that keeps ``keep`` outputs
+        and their sources).
     """
     model = car.linear_model() if linear else car.simulation_model()
     exo = len(model.catalogue.exogenous())
     held = len(model.inputs) - exo
-    signals = 0 if keep == 0 else (len(model.outputs) if keep is None else keep) + exo + 2 * held
+    if not history:  # a run in chunks keeps its outputs and their sources, nothing else (an
+        # energy needs its power, and the power a force and a velocity: four series at most)
+        signals = 4 * (len(model.outputs) if keep is None else keep)
+    else:
+        signals = 0 if keep == 0 else (len(model.outputs) if keep is None else keep) + exo \
+            + 2 * held
     return simulation_bytes(1, states=len(model.states), exogenous=exo, held=held,
-                            wheels=len(car.params.corners), signals=signals)
+                            wheels=len(car.params.corners), signals=signals, history=history)

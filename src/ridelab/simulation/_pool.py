@@ -15,7 +15,7 @@ import weakref
 
 import numpy as np
 
-__all__ = ["MAX_BYTES", "empty_history", "return_when_collected"]
+__all__ = ["MAX_BYTES", "empty_history", "give_back", "return_when_collected"]
 
 MAX_BYTES = 256 * 2**20
 
@@ -32,7 +32,8 @@ def empty_history(shape: tuple[int, int]) -> np.ndarray:
     return np.empty(shape)
 
 
-def _give_back(buf: np.ndarray) -> None:
+def give_back(buf: np.ndarray) -> None:
+    """Keep ``buf`` for a later run (nothing may refer to it any longer)."""
     with _lock:
         if sum(b.nbytes for b in _free) + buf.nbytes <= MAX_BYTES:
             _free.append(buf)
@@ -40,4 +41,4 @@ def _give_back(buf: np.ndarray) -> None:
 
 def return_when_collected(owner: object, buf: np.ndarray) -> None:
     """Return ``buf`` to the pool when ``owner``, its only holder, is collected."""
-    weakref.finalize(owner, _give_back, buf)
+    weakref.finalize(owner, give_back, buf)

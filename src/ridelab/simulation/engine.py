@@ -26,7 +26,7 @@ from ..hook import as_kernel_controller
 from ..law_kinds import LAW_LINEAR
 from ..linear import LinearModel, unknown_name
 from ..params.vehicle import VehicleParams
-from ._pool import empty_history, return_when_collected
+from ._pool import empty_history, give_back, return_when_collected
 from .discrete import Discretization, discretize, discretize_modal, warn_if_coarse
 from .kernel import ACT_SEMI, run
 from .linear_kernel import linear_pass, scan_steps
@@ -319,9 +319,16 @@ def simulate_inputs(model: LinearModel, time: np.ndarray,
     if names is not None:  # an unknown name fails before the run
         _check_outputs(model, names)
     p = prepare(model, time, exogenous, params=params, controller=kernel_form, x0=x0)
-    Z = empty_history((p.time.size, p.width))
     W = p.W
     tally = _Tally.of(p, W)
+    if names is not None and stepped is None and chunked(p.time.size, p.arrays["cmd_act"].size):
+        kept = _run_chunked(p, W, tally, _signal_rows(model, W, p.split, p.time), names)
+        meta = _metadata(p, model, metadata, _scan(p, tally), None, noise)
+        meta["kept"] = (f"a run of more than {2 * CHUNK_STEPS:,} steps that names its outputs "
+                        "runs in chunks and keeps only those (outputs=)")
+        return SimResult(p.time, kept, _units(model, kept), meta,
+                         catalogue=model.derived_catalogue)
+    Z = empty_history((p.time.size, p.width))
     if stepped is not None:
         bad = run_stepped(p, Z, stepped)
         if bad < 0:
@@ -331,14 +338,7 @@ def simulate_inputs(model: LinearModel, time: np.ndarray,
     if bad >= 0:
         with np.errstate(invalid="ignore", over="ignore"):
             _report_non_finite(model, W @ Z[bad], p.time, bad)
-    lift_off = _scan(p, tally)
-    meta = {"vehicle": model.name, "dt": float(p.time[1] - p.time[0]),
-            "duration": float(p.time[-1]), "controller": p.controller, "ridelab": __version__,
-            **(metadata or {}), "wheel_lift_off": lift_off}
-    if stepped is not None:
-        meta["solver"] = stepped.report()
-    if noise is not None:
-        meta["sensors"] = noise.spec
+    meta = _metadata(p, model, metadata, _scan(p, tally), stepped, noise)
     nx = p.phi.shape[0]
     given = np.arange(p.split.iexo.size) if p.given is None else p.given
     live = np.concatenate([np.arange(nx), nx + given]) if tally.linear else None
@@ -347,6 +347,71 @@ def simulate_inputs(model: LinearModel, time: np.ndarray,
         signals.compute(names)
     return SimResult(p.time, signals, _units(model, signals), meta,
                      catalogue=model.derived_catalogue)
+
+
+def _metadata(p: Prepared, model: LinearModel, metadata: Mapping[str, Any] | None,
+              lift_off: dict[str, float], stepped: Any, noise: Sensors | None) -> dict[str, Any]:
+    meta = {"vehicle": model.name, "dt": float(p.time[1] - p.time[0]),
+            "duration": float(p.time[-1]), "controller": p.controller, "ridelab": __version__,
+            **(metadata or {}), "wheel_lift_off": lift_off}
+    if stepped is not None:
+        meta["solver"] = stepped.report()
+    if noise is not None:
+        meta["sensors"] = noise.spec
+    return meta
+
+
+#: steps of history a long run holds at once (`chunked`): 16,384 steps of the sedan's 70
+#: columns are 9 MiB, reused chunk after chunk
+CHUNK_STEPS = 16384
+
+
+def chunked(steps: float, commanded: int = 0) -> bool:
+    """Whether a run of ``steps`` steps that asks for some outputs runs in chunks of
+    `CHUNK_STEPS`, keeping only those outputs (and their sources) instead of the whole
+    history: beyond two chunks, when no actuator is commanded (a passive run: the state alone
+    carries from one chunk to the next).
+
+    Parameters
+    ----------
+    steps : float
+        the run's steps [-].
+    commanded : int
+        the commanded actuators [-].
+    """
+    return commanded == 0 and steps > 2 * CHUNK_STEPS
+
+
+def _run_chunked(p: Prepared, W: np.ndarray, tally: _Tally, table: _Rows,
+                 names: Sequence[str]) -> Signals:
+    """Run a long passive run chunk by chunk (each chunk's first step is the last one of the
+    one before), keeping the signals ``names`` and their sources as arrays; the checks fold
+    chunk by chunk. The history buffer goes back to the pool at the end."""
+    rows, derived = table
+    wanted = Signals(rows=rows, derived=derived).needed(names)  # sources first
+    needed = [n for n in wanted if n in rows]
+    nt, nx = p.time.size, p.phi.shape[0]
+    Wk = np.array([rows[n] for n in needed])
+    kept = np.empty((len(needed), nt))
+    Z = empty_history((CHUNK_STEPS + 1, p.width))
+    x0, k0 = p.x0, 0
+    while k0 < nt - 1:
+        k1 = min(k0 + CHUNK_STEPS, nt - 1)  # the chunk's last step
+        Zc = Z[: k1 - k0 + 1]
+        bad = _run(p, Zc, tally, k0=k0, x0=x0, fold_from=0 if k0 == 0 else 1)
+        if bad >= 0:
+            with np.errstate(invalid="ignore", over="ignore"):
+                _report_non_finite(p.model, W @ Zc[bad], p.time, k0 + bad)
+        with np.errstate(invalid="ignore", over="ignore"):
+            kept[:, k0: k1 + 1] = Wk @ Zc.T
+        x0 = Zc[-1, :nx].copy()
+        k0 = k1
+    give_back(Z)
+    signals = Signals({n: kept[i] for i, n in enumerate(needed)},
+                      derived={n: d for n, d in derived.items() if n in wanted},
+                      shown=list(names))
+    signals.compute(names)
+    return signals
 
 
 def _check_outputs(model: LinearModel, names: Sequence[str]) -> None:
@@ -364,9 +429,12 @@ def _check_outputs(model: LinearModel, names: Sequence[str]) -> None:
         seen.add(name)
 
 
-def _run(p: Prepared, Z: np.ndarray, tally: _Tally | None = None) -> int:
-    """Run the kernel into the history ``Z``; return the first non-finite step, or -1. The
-    steps of a finite run are folded into ``tally`` (the run's checks, `_scan`).
+def _run(p: Prepared, Z: np.ndarray, tally: _Tally | None = None, *, k0: int = 0,
+         x0: np.ndarray | None = None, fold_from: int = 0) -> int:
+    """Run the kernel into the history ``Z`` (the run's steps ``k0 ..`` as many as ``Z`` has
+    rows, from the state ``x0``; default: the whole run from ``p.x0``); return the first
+    non-finite step (of ``Z``), or -1. The steps of a finite run from ``fold_from`` on are
+    folded into ``tally`` (the run's checks, `_scan`).
 
     Without a commanded actuator the run is linear until a nonlinear element engages (a tyre
     leaves the ground, a bump stop is reached): the modal kernel runs it (`linear_pass`, one
@@ -376,27 +444,30 @@ def _run(p: Prepared, Z: np.ndarray, tally: _Tally | None = None) -> int:
     """
     tally = tally if tally is not None else _Tally.of(p, p.W)
     args = p.kernel_args()
-    nt = p.time.size
-    k0 = 0
+    n = Z.shape[0]
+    E = p.E[k0: k0 + n]
+    x0 = args["x0"] if x0 is None else x0
+    start, folded = 0, fold_from
     if p.partner.size and p.arrays["cmd_act"].size == 0:
         rows, lo, hi = _engagement(p)
         if not np.any(lo >= hi):  # else an element acts at once (a table damper)
             given = np.arange(p.E.shape[1]) if p.given is None else p.given
             bad, first = linear_pass(args["phi"], args["partner"], args["ga"], args["gb"],
-                                     p.E, given, p.x0, rows, lo, hi, tally.counted_t,
-                                     tally.floor, tally.sampled_t, tally.count, tally.peak, Z)
+                                     E, given, x0, rows, lo, hi, tally.counted_t,
+                                     tally.floor, tally.sampled_t, tally.count, tally.peak,
+                                     k0, fold_from, Z)
             if first < 0:
                 tally.linear = bad < 0
                 return bad
-            k0 = max(first - 1, 0)
-            # steps before ``first`` are folded; the general kernel rewrites k0 alike
-            tally.start = first
-    nx = p.phi.shape[0]
-    x0 = Z[k0, :nx].copy() if k0 else args["x0"]
-    bad = run(**{**args, "E": p.E[k0:], "x0": x0}, z_out=Z[k0:])
+            # steps before ``first`` are folded; the general kernel rewrites the one before
+            # it alike
+            start, folded = max(first - 1, 0), max(first, fold_from)
+            x0 = Z[start, : p.phi.shape[0]].copy()
+    tally.linear = False
+    bad = run(**{**args, "E": E[start:], "x0": x0}, z_out=Z[start:])
     if bad >= 0:
-        return bad + k0
-    tally.fold(Z, tally.start, nt)
+        return bad + start
+    tally.fold(Z, folded, n, k0)
     return -1
 
 
@@ -448,8 +519,7 @@ class _Tally:
         self.names = names
         self.count = np.zeros(len(corners), np.int64)
         self.peak = np.zeros(len(names))
-        self.start = 0  # the first step not yet folded
-        self.linear = False  # the whole run was linear: the held inputs stayed zero
+        self.linear = False  # the last run was linear: the held inputs stayed zero
 
     @classmethod
     def of(cls, p: Prepared, W: np.ndarray) -> _Tally:
@@ -491,11 +561,12 @@ class _Tally:
             corners.append(total.corner)
         return cls(counted, floor, corners, sampled, bounds, names, p.width)
 
-    def fold(self, Z: np.ndarray, k0: int, k1: int) -> None:
-        """Fold the steps ``k0 .. k1 - 1`` of the history ``Z``."""
+    def fold(self, Z: np.ndarray, k0: int, k1: int, origin: int = 0) -> None:
+        """Fold the rows ``k0 .. k1 - 1`` of the history ``Z``, whose row 0 is the run's step
+        ``origin``."""
         with np.errstate(invalid="ignore", over="ignore"):
-            scan_steps(Z, k0, k1, self.counted_t, self.floor, self.sampled_t, self.count,
-                       self.peak)
+            scan_steps(Z, k0, k1, origin, self.counted_t, self.floor, self.sampled_t,
+                       self.count, self.peak)
 
 
 def _scan(p: Prepared, tally: _Tally) -> dict[str, float]:
@@ -536,6 +607,19 @@ def _signals(model: LinearModel, names: Sequence[str] | None, W: np.ndarray, Z: 
     and the derived actuator power and energy and total tyre loads. With ``names`` only those
     are listed; every other one can still be asked for by name (``res["road.z"]``). ``live``:
     the history's columns that may be non-zero (None: all)."""
+    rows, derived = _signal_rows(model, W, split, time)
+    signals = Signals(history=Z, rows=rows, derived=derived,
+                      shown=None if names is None else list(names), live=live)
+    return_when_collected(signals, Z)  # nothing else holds the history
+    return signals
+
+
+_Rows = tuple[dict[str, np.ndarray], dict[str, Any]]
+
+
+def _signal_rows(model: LinearModel, W: np.ndarray, split: Split, time: np.ndarray) -> _Rows:
+    """Each output's and exogenous input's row on the history, and the derived signals'
+    sources and rules."""
     rows = {n: W[i] for i, n in enumerate(model.outputs)}
     nx = len(model.states)
     for i, n in enumerate(split.exo):  # the inputs: columns of the history
@@ -553,10 +637,7 @@ def _signals(model: LinearModel, names: Sequence[str] | None, W: np.ndarray, Z: 
                                  functools.partial(np.add, float(model.static[sig.static])))
         else:
             raise ValueError(f"derived signal {sig.name}: unknown rule {sig.rule!r}")
-    signals = Signals(history=Z, rows=rows, derived=derived,
-                      shown=None if names is None else list(names), live=live)
-    return_when_collected(signals, Z)  # nothing else holds the history
-    return signals
+    return rows, derived
 
 
 def _energy(steps: np.ndarray, power: np.ndarray) -> np.ndarray:

@@ -47,12 +47,13 @@ def _first_outside(z_out, rows, lo, hi, k0, k1):  # pragma: no cover - compiled
 
 
 @nb.njit(cache=True)
-def scan_steps(z_out, k0, k1, counted_t, floor, sampled_t, count,
+def scan_steps(z_out, k0, k1, origin, counted_t, floor, sampled_t, count,
                peak):  # pragma: no cover - compiled
     """Fold the steps ``k0 .. k1 - 1`` of the history into the run's checks: ``count[i]``
     gains the steps at which row i of ``counted_t`` (nz, n) is <= ``floor[i]``; ``peak[j]``
     is the largest ``|value|`` of row j of ``sampled_t`` (nz, m) over the steps that are
-    multiples of `SCAN_STRIDE` (a NaN stays: the run failed)."""
+    multiples of `SCAN_STRIDE` (a NaN stays: the run failed); row 0 of ``z_out`` is step
+    ``origin`` of the run (a chunk of a long run)."""
     n, m = counted_t.shape[1], sampled_t.shape[1]
     nz = z_out.shape[1]
     values = np.empty((BLOCK, n))
@@ -66,7 +67,7 @@ def scan_steps(z_out, k0, k1, counted_t, floor, sampled_t, count,
                         count[i] += 1
     if m == 0:
         return
-    first = (k0 + SCAN_STRIDE - 1) // SCAN_STRIDE * SCAN_STRIDE
+    first = (k0 + origin + SCAN_STRIDE - 1) // SCAN_STRIDE * SCAN_STRIDE - origin
     picked = np.empty((BLOCK, nz))  # the sampled steps, gathered for one product
     found = np.empty((BLOCK, m))
     for b in range(first, k1, BLOCK * SCAN_STRIDE):
@@ -93,14 +94,15 @@ def _first_non_finite_row(z_out, nx, k0, k1):  # pragma: no cover - compiled
 
 @nb.njit(cache=True)
 def linear_pass(phi, partner, ga, gb, E, cols, x0, rows, lo, hi, counted_t, floor, sampled_t,
-                count, peak, z_out):  # pragma: no cover - compiled
+                count, peak, origin, fold_from, z_out):  # pragma: no cover - compiled
     """Fill ``z_out`` (nt, nz) with ``[x, e, 0]`` of a linear run in modal coordinates
     (``phi`` block diagonal, ``partner`` pairing each complex mode's states; ``cols`` the
     columns of ``E`` that are not all zero: the others add nothing to the forcing), a block
     of steps at a time, until one of the ``rows`` (on the history, shape (n, nz)) leaves its
     interval ``lo .. hi`` (a nonlinear element engages there and the linear run stops being
-    the answer) or the state stops being finite. The steps before that are folded into the
-    checks (`scan_steps`: ``count``, ``peak``).
+    the answer) or the state stops being finite. The steps from ``fold_from`` up to that one
+    are folded into the checks (`scan_steps`: ``count``, ``peak``; row 0 is step ``origin``
+    of the run).
 
     Returns ``(first non-finite step, first step outside)``, each -1 for none; the history
     is written up to the end of the block holding the returned step.
@@ -158,12 +160,13 @@ def linear_pass(phi, partner, ga, gb, E, cols, x0, rows, lo, hi, counted_t, floo
         # a linear recursion that leaves the finite numbers never returns
         bad = _first_non_finite_row(z_out, nx, b0, end) if not np.isfinite(total) else -1
         outside = _first_outside(z_out, rows, lo, hi, b0, end)
+        start = max(b0, fold_from)
         if outside >= 0 and (bad < 0 or outside <= bad):
-            scan_steps(z_out, b0, outside, counted_t, floor, sampled_t, count, peak)
+            scan_steps(z_out, start, outside, origin, counted_t, floor, sampled_t, count, peak)
             return -1, outside
         if bad >= 0:
             return bad, -1
-        scan_steps(z_out, b0, end, counted_t, floor, sampled_t, count, peak)
+        scan_steps(z_out, start, end, origin, counted_t, floor, sampled_t, count, peak)
     return -1, -1
 
 
@@ -175,4 +178,4 @@ def linear_history(phi, partner, ga, gb, E, x0, rows, lo, hi,
     cols = np.arange(E.shape[1])
     none = np.zeros((nz, 0))
     return linear_pass(phi, partner, ga, gb, E, cols, x0, rows, lo, hi, none, np.zeros(0),
-                       none, np.zeros(0, np.int64), np.zeros(0), z_out)
+                       none, np.zeros(0, np.int64), np.zeros(0), 0, 0, z_out)

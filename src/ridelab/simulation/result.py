@@ -155,6 +155,9 @@ class SimResult:
         try:
             return self.signals[name]
         except KeyError:
+            kept = self.metadata.get("kept")
+            if kept and self.catalogue is not None and self.catalogue.signal(name) is not None:
+                raise InputError(f"{name!r} was not kept: {kept}", where="signal") from None
             raise unknown_name("signal", name, list(self.signals)) from None
 
     def __contains__(self, name: object) -> bool:

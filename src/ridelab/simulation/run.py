@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
-from ..budget import step_bytes
+from ..budget import step_bytes, step_count
 from ..errors import InputError
 from ..hook import Controller
 from ..roads import Road, parse_road
@@ -17,7 +17,7 @@ from ..roads.enveloping import enveloped_inputs
 from ..roads.wheels import SpeedProfile, cached_wheel_inputs
 from ..units import parse_quantity
 from ..vehicle import Vehicle, track_width, vehicle_wheels
-from .engine import simulate_inputs, time_grid
+from .engine import chunked, simulate_inputs, time_grid
 from .result import SimResult
 from .sensors import Sensors, is_look_ahead, look_ahead, parse_sensors
 
@@ -101,7 +101,13 @@ def simulate(car: Vehicle, *, road: str | Road = "flat", speed: SpeedProfile = 2
     model = car.linear_model() if linear else car.simulation_model()
     if x0 is not None:
         _check_state(x0, len(model.states))
-    time = time_grid(duration, dt, bytes_per_step=step_bytes(car, linear=linear))
+    # a long passive run that asks for some outputs runs in chunks and keeps only those
+    passive = controller is None or (isinstance(controller, str) and controller == "passive")
+    long = (passive and outputs is not None and not isinstance(outputs, str)
+            and chunked(step_count(duration, dt)))
+    time = time_grid(duration, dt, bytes_per_step=step_bytes(
+        car, linear=linear, keep=len(outputs) if long and outputs is not None else 0,
+        history=not long))
     profile = parse_road(road)  # fitted to the car's track and the run by wheel_inputs
     loads: dict[str, np.ndarray] = {}
     driven = maneuver is not None and _is_driver(maneuver)

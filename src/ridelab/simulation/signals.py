@@ -149,8 +149,13 @@ class Signals(MutableMapping[str, np.ndarray]):
     def __contains__(self, name: object) -> bool:
         return name in self._values or name in self._rows or name in self._derived
 
-    def _needed(self, names: Iterable[str]) -> list[str]:
+    def needed(self, names: Iterable[str]) -> list[str]:
         """``names`` and their sources, sources first, leaving out those already computed.
+
+        Parameters
+        ----------
+        names : iterable of str
+            signal names.
 
         A method rather than a recursive closure: a closure that calls itself is a reference
         cycle holding ``self``, so the history went back to the pool only when the cyclic
@@ -206,7 +211,7 @@ class Signals(MutableMapping[str, np.ndarray]):
     def compute(self, names: Sequence[str] | None = None) -> None:
         """Compute the signals ``names`` (default all) not yet computed, the outputs among
         them in one matrix product."""
-        needed = self._needed(self._order if names is None else names)
+        needed = self.needed(self._order if names is None else names)
         linear = [n for n in needed if n in self._rows]
         if linear:
             Zt = self._stored_history().T

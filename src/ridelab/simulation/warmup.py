@@ -3,7 +3,7 @@
 numba compiles a kernel on its first call and keeps it in an on-disk cache
 (`ridelab.simulation._cache`); a fresh install therefore spends its first run compiling. The
 kernels fall into two groups that share little: the linear modal recursion (`linear_kernel`,
-parallel over modes) and the general recursion with its control laws (`kernel`, `laws`). Each
+one pass, one thread) and the general recursion with its control laws (`kernel`, `laws`). Each
 group is compiled by running a tiny representative simulation, so the compiled signatures are
 exactly those of a real run: one group in a child process, the other in this one, at the same
 time. A later process loads both from the cache. A stamp beside the cache records that the
@@ -58,11 +58,6 @@ def _compile_group(group: str) -> None:
         from ..roads._sampling import warm_up
 
         warm_up()  # the road spline's loop (`ridelab.roads._sampling`), small: it fits here
-        import numba
-
-        if numba.get_num_threads() > 1:  # a model of several mode groups: the parallel kernel
-            simulate(preset("sedan"), road="bump:height=0.01,length=1", speed=10.0,
-                     duration=0.3, linear=True)
     else:
         semi = car.modified({"suspension.actuator": "semi-active",
                              "suspension.damping_min": 300.0,
