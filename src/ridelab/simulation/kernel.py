@@ -105,11 +105,15 @@ def curve_value(xs, fs, s):  # pragma: no cover - compiled
     return fs[j] + (fs[j + 1] - fs[j]) * (s - xs[j]) / (xs[j + 1] - xs[j])
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def _element_forces(h, x, e, tyres, curves):  # pragma: no cover - compiled
     """Correction forces of the unilateral tyres and the suspension's curves at state x,
     inputs e (the groups `ridelab.simulation.packing.TYRES` and ``CURVES``). Several curves
-    may act through one input (a corner's stops and damper): their forces add."""
+    may act through one input (a corner's stops and damper): their forces add.
+
+    Inlined: called as a function with its two tuples of arrays it cost the general kernel
+    +3 to +6 % (CPU minimum of alternating runs, sedan 20 s: 11.65-11.96 ms against
+    11.15-11.34 ms inlined and 11.69-11.76 ms for a8ebda5's kernel, load 10-11)."""
     tyre_rows, tyre_de, tyre_static, tyre_on, tyre_h = tyres
     bs_rows, bs_de, bs_x, bs_f, bs_h = curves
     for i in range(tyre_h.size):
