@@ -192,7 +192,7 @@ def test_signals_keep_their_order_and_accept_added_ones():
     assert list(frame.columns) == ["time", *res.names]
 
 
-def test_divergence_is_found_by_the_parallel_kernel():
+def test_divergence_is_found_by_the_linear_kernel():
     p = _prepared("mathworks-quarter", linear=True, road="bump", duration=1.0)
     unstable = engine.dataclasses.replace(p, phi=p.phi * 1e30)  # explodes within a few steps
     Z = np.empty((p.time.size, p.width))
@@ -203,12 +203,20 @@ def test_divergence_is_found_by_the_parallel_kernel():
     assert bad == np.flatnonzero(~finite)[0]
 
 
-def test_streamed_peaks_and_rms_equal_those_of_the_stored_signals():
-    car = ridelab.preset("sedan")
-    res = ridelab.simulate(car, road="iso8608:C,seed=6", duration=3.0)
+@pytest.mark.parametrize(("name", "controller", "energy"),
+                         [("sedan", "passive", "act.fl.energy"),
+                          ("youb-quarter-seat", "lqr", "act.energy")])
+def test_streamed_peaks_and_rms_equal_those_of_the_stored_signals(name, controller, energy):
+    car = ridelab.preset(name)
+    res = ridelab.simulate(car, road="iso8608:C,seed=6", duration=3.0, controller=controller)
     streamed = res.metrics()  # nothing computed yet: the outputs are streamed
-    assert "seat.fl.a" not in res.signals._values  # streamed, never stored
+    # streamed, never stored: outputs and derived signals (an energy from a power from a
+    # force and a velocity, step by step)
+    for signal in ("seat.fl.a" if name == "sedan" else "seat.a", energy):
+        assert signal not in res.signals._values
     res.signals.compute()
+    if controller != "passive":
+        assert np.max(np.abs(res[energy])) > 1.0  # the actuator works [J]
     for name in res.names:
         x = res[name]
         assert streamed["peak"][name] == pytest.approx(np.max(np.abs(x)), rel=ROUND_OFF,

@@ -43,7 +43,7 @@ from .packing import (
 )
 from .result import SimResult
 from .sensors import Sensors, equip, parse_sensors
-from .signals import Signals
+from .signals import INTEGRAL, OFFSET, PRODUCT, Rule, Signals
 from .stability import check_sampled_loop
 from .stepped import is_stepped, run_stepped
 
@@ -625,24 +625,18 @@ def _signal_rows(model: LinearModel, W: np.ndarray, split: Split, time: np.ndarr
     for i, n in enumerate(split.exo):  # the inputs: columns of the history
         rows[n] = np.zeros(W.shape[1])
         rows[n][nx + i] = 1.0
-    energy = functools.partial(_energy, np.diff(time))  # partials pickle, closures do not
+    steps = np.diff(time)
     derived: dict[str, Any] = {}
     for sig in model.derived_catalogue.find(kind="derived"):
         if sig.rule == "product":
-            derived[sig.name] = (sig.sources, np.multiply)
+            derived[sig.name] = (sig.sources, Rule(PRODUCT))
         elif sig.rule == "integral":
-            derived[sig.name] = (sig.sources, energy)
+            derived[sig.name] = (sig.sources, Rule(INTEGRAL, steps=steps))
         elif sig.rule == "plus_static":
-            derived[sig.name] = (sig.sources,
-                                 functools.partial(np.add, float(model.static[sig.static])))
+            derived[sig.name] = (sig.sources, Rule(OFFSET, float(model.static[sig.static])))
         else:
             raise ValueError(f"derived signal {sig.name}: unknown rule {sig.rule!r}")
     return rows, derived
-
-
-def _energy(steps: np.ndarray, power: np.ndarray) -> np.ndarray:
-    """Energy [J] from power [W]: the trapezoidal running integral over the steps [s]."""
-    return np.concatenate(([0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * steps)))
 
 
 def _units(model: LinearModel, signals: Signals) -> dict[str, str]:

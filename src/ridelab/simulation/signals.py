@@ -23,7 +23,7 @@ import numpy as np
 from ..linear import unknown_name
 from .kernel import BLOCK, block_values
 
-__all__ = ["Signals", "fold_statistics"]
+__all__ = ["INTEGRAL", "OFFSET", "PRODUCT", "Rule", "Signals", "fold_statistics"]
 
 _CHUNK_BYTES = 4 * 2**20 - 4096  # below numpy's 4 MiB threshold for huge-page advice
 
@@ -64,6 +64,81 @@ def _fold_live(Z, live, Wt, k0, k1, peak, sumsq):  # pragma: no cover - compiled
             for j in range(n_live):
                 picked[k, j] = row[live[j]]
         _fold(block_values(picked, 0, n, Wt, Yt), n, peak, sumsq)
+
+
+PRODUCT, INTEGRAL, OFFSET = 0, 1, 2  # the rules of derived signals (`Rule`)
+
+
+@nb.njit(cache=True)
+def _fold_program(Z, live, Wt, kinds, src_a, src_b, consts, steps, k0, k1, carry, peak,
+                  sumsq):  # pragma: no cover - compiled
+    """`_fold_live` of the rows ``Wt``, then of the derived signals computed from them step
+    by step (each a `Rule` of ``kinds``, reading earlier values by index ``src_a``,
+    ``src_b``; ``consts`` the offsets; ``steps`` the time steps of the integrals). ``carry``
+    holds the values of step k0 - 1 (the integrals' last values) and those of step k1 - 1 on
+    return. Not reassociated: the integral's sums are numpy's (`Rule`) to the last bit."""
+    m, n_live, nd = Wt.shape[1], live.size, kinds.size
+    picked = np.empty((BLOCK, n_live))
+    Yt = np.empty((BLOCK, m))
+    V = np.empty((BLOCK, m + nd))
+    for b in range(k0, k1, BLOCK):
+        n = min(BLOCK, k1 - b)
+        for k in range(n):
+            row = Z[b + k]
+            for j in range(n_live):
+                picked[k, j] = row[live[j]]
+        Y = block_values(picked, 0, n, Wt, Yt)
+        for k in range(n):
+            v = V[k]
+            last = V[k - 1] if k > 0 else carry
+            for i in range(m):
+                v[i] = Y[k, i]
+            for d in range(nd):
+                i = m + d
+                if kinds[d] == PRODUCT:
+                    v[i] = v[src_a[d]] * v[src_b[d]]
+                elif kinds[d] == OFFSET:
+                    v[i] = consts[d] + v[src_a[d]]
+                elif b + k == 0:
+                    v[i] = 0.0
+                else:  # INTEGRAL: the trapezoid of the step before this one
+                    v[i] = last[i] + 0.5 * (v[src_a[d]] + last[src_a[d]]) * steps[b + k - 1]
+        for i in range(m + nd):
+            carry[i] = V[n - 1, i]
+        _fold(V, n, peak, sumsq)
+
+
+class Rule:
+    """How a derived signal follows from its sources, sample by sample: ``PRODUCT`` of two
+    (power = force x velocity), ``INTEGRAL`` of one over the time steps (energy [J] from
+    power [W]: the trapezoidal running integral, 0 at the first sample), ``OFFSET``: one plus
+    a constant (a total load from the dynamic one and the static). Called with the sources'
+    arrays it gives the signal's; `Signals.statistics` folds it step by step instead.
+
+    Parameters
+    ----------
+    kind : int
+        ``PRODUCT``, ``INTEGRAL`` or ``OFFSET``.
+    constant : float
+        the offset [signal unit] (``OFFSET``).
+    steps : ndarray, optional
+        the time steps [s] (``INTEGRAL``): ``diff(time)``.
+    """
+
+    def __init__(self, kind: int, constant: float = 0.0, *,
+                 steps: np.ndarray | None = None) -> None:
+        if kind not in (PRODUCT, INTEGRAL, OFFSET) or (kind == INTEGRAL and steps is None):
+            raise ValueError(f"rule {kind!r} (steps given: {steps is not None})")
+        self.kind, self.constant = kind, float(constant)
+        self.steps = np.zeros(0) if steps is None else np.ascontiguousarray(steps, dtype=float)
+
+    def __call__(self, *sources: np.ndarray) -> np.ndarray:
+        if self.kind == PRODUCT:
+            return np.multiply(*sources)
+        if self.kind == OFFSET:
+            return np.add(self.constant, sources[0])
+        power = sources[0]
+        return np.concatenate(([0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * self.steps)))
 
 
 Derivation = tuple[tuple[str, ...], Callable[..., np.ndarray]]
@@ -184,23 +259,47 @@ class Signals(MutableMapping[str, np.ndarray]):
         for name in names:
             if name not in self:
                 raise unknown_name("signal", name, self._order)
-        streamed = [n for n in names if n not in self._values and n in self._rows]
+        rows, program = self._program(names)
+        streamed = set(rows) | set(program)
         self.compute([n for n in names if n not in streamed])
         peak, rms = {}, {}
         if streamed:
             Z = self._stored_history()
             live = np.arange(Z.shape[1]) if self._live is None else self._live
-            Wt = np.ascontiguousarray(np.array([self._rows[n][live] for n in streamed]).T)
-            p, ss = np.zeros(len(streamed)), np.zeros(len(streamed))
+            Wt = np.ascontiguousarray(np.array([self._rows[n][live] for n in rows]).T)
+            index = {n: i for i, n in enumerate([*rows, *program])}
+            rules = [self._derived[n] for n in program]
+            kinds = np.array([fn.kind for _, fn in rules], dtype=np.int64)
+            src_a = np.array([index[src[0]] for src, _ in rules], dtype=np.int64)
+            src_b = np.array([index[src[-1]] for src, _ in rules], dtype=np.int64)
+            consts = np.array([fn.constant for _, fn in rules])
+            steps = next((fn.steps for _, fn in rules if fn.kind == INTEGRAL), np.zeros(0))
+            total = len(index)
+            p, ss = np.zeros(total), np.zeros(total)
             with np.errstate(invalid="ignore", over="ignore"):  # one thread: see the module
-                _fold_live(Z, live, Wt, 0, Z.shape[0], p, ss)
-            for i, n in enumerate(streamed):
+                _fold_program(Z, live, Wt, kinds, src_a, src_b, consts, steps, 0, Z.shape[0],
+                              np.zeros(total), p, ss)
+            for n, i in index.items():
                 peak[n], rms[n] = float(p[i]), float(np.sqrt(ss[i] / Z.shape[0]))
         for n in names:
             if n not in peak:
                 x = self._values[n]
                 peak[n], rms[n] = float(np.max(np.abs(x))), float(np.sqrt(np.mean(x * x)))
         return {n: peak[n] for n in names}, {n: rms[n] for n in names}
+
+    def _program(self, names: Sequence[str]) -> tuple[list[str], list[str]]:
+        """The signals whose statistics stream from the history without their series: the
+        outputs not yet computed, and the derived signals (`Rule`) of those, in the order
+        they are computed (sources first)."""
+        rows: list[str] = []
+        program: list[str] = []
+        for name in self.needed(names):
+            if name in self._rows:
+                rows.append(name)
+            elif isinstance(self._derived[name][1], Rule) and all(
+                    s in rows or s in program for s in self._derived[name][0]):
+                program.append(name)
+        return rows, program
 
     def _stored_history(self) -> np.ndarray:
         """The history ``[x, e, h]`` the rows multiply (given whenever rows are)."""
