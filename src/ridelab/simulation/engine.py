@@ -452,10 +452,15 @@ def _run(p: Prepared, Z: np.ndarray, tally: _Tally | None = None, *, k0: int = 0
         rows, lo, hi = _engagement(p)
         if not np.any(lo >= hi):  # else an element acts at once (a table damper)
             given = np.arange(p.E.shape[1]) if p.given is None else p.given
+            live = tally.live
+            count = np.zeros(int(np.count_nonzero(live)), np.int64)
             bad, first = linear_pass(args["phi"], args["partner"], args["ga"], args["gb"],
-                                     E, given, x0, rows, lo, hi, tally.counted_t,
-                                     tally.floor, tally.sampled_t, tally.count, tally.peak,
+                                     E, given, x0, rows, lo, hi, tally.counted_t[:, live],
+                                     tally.floor[live], tally.sampled_t, count, tally.peak,
                                      k0, fold_from, Z)
+            # the rows on held inputs alone are zero all along a linear stretch
+            tally.count[live] += count
+            tally.count[~live & (tally.floor >= 0.0)] += (n if first < 0 else first) - fold_from
             if first < 0:
                 tally.linear = bad < 0
                 return bad
@@ -510,8 +515,10 @@ class _Tally:
 
     def __init__(self, counted: list[np.ndarray], floor: list[float], corners: list[str],
                  sampled: list[np.ndarray], bounds: list[float], names: list[str],
-                 width: int) -> None:
+                 width: int, held: int) -> None:
         self.counted_t = np.ascontiguousarray(np.array(counted).reshape(-1, width).T)
+        # the counted rows that read states or exogenous inputs (not only held inputs)
+        self.live = np.any(self.counted_t[:held] != 0.0, axis=0)
         self.floor = np.array(floor, dtype=float)
         self.corners = corners
         self.sampled_t = np.ascontiguousarray(np.array(sampled).reshape(-1, width).T)
@@ -559,7 +566,7 @@ class _Tally:
                 counted.append(W[model.output_index(total.sources[0])])
                 floor.append(-float(model.static[total.static]))
             corners.append(total.corner)
-        return cls(counted, floor, corners, sampled, bounds, names, p.width)
+        return cls(counted, floor, corners, sampled, bounds, names, p.width, nx + ne)
 
     def fold(self, Z: np.ndarray, k0: int, k1: int, origin: int = 0) -> None:
         """Fold the rows ``k0 .. k1 - 1`` of the history ``Z``, whose row 0 is the run's step
