@@ -26,7 +26,14 @@ wheels over 20,001 samples (target <= 1 ms) against the same `np.interp` (``inte
 threads (numba's), and the ratio (target >= 1.7).
 
 ``duration``: the sedan on class C at 20 m/s for 20, 200, 2000 and 3600 s, the peak and RMS of
-five outputs only (``outputs=``, then `SimResult.metrics`), seconds per simulated second.
+five outputs only (``outputs=``, then `SimResult.metrics`), seconds per simulated second (wall
+and CPU); beyond two chunks of 16,384 steps the run goes in chunks and keeps only those
+outputs (``chunked``), with the budget's estimate and the peak resident memory.
+
+``simulate_after_metrics_s``: each run followed by the metrics of all its signals (a study's
+loop), the run's median (and ``_max_s``); ``metrics_after_simulate_s`` the metrics'. The
+``*_cpu_s`` figures and ``ratio_cpu``, ``ratio_metrics_cpu`` are CPU times (every thread of
+the process), for a busy machine where the wall clock measures the neighbours.
 
 Run: ``python benchmarks/simulate.py [--json] [--repeat N] [--batch-variants N]
 [--no-long]``
@@ -74,6 +81,17 @@ def _timed(fn, repeat: int) -> tuple[float, object]:
         out = fn()
         times.append(time.perf_counter() - t0)
     return statistics.median(times), out
+
+
+def _cpu(fn, repeat: int) -> float:
+    """The median CPU time of a call [s] (this process, every thread): what a busy machine's
+    wall clock hides."""
+    times = []
+    for _ in range(repeat):
+        t0 = time.process_time()
+        fn()
+        times.append(time.process_time() - t0)
+    return statistics.median(times)
 
 
 def _inputs(car, road: str, duration: float, dt: float):
@@ -277,6 +295,21 @@ def whole_figures(repeat: int) -> dict:
     t_sim, _ = _timed(lambda: ridelab.simulate(car, **run_), repeat)
     t_fresh, _ = _timed(fresh, repeat)
     t_metrics, _ = _timed(lambda: ridelab.simulate(car, **run_).metrics(), repeat)
+    # each run followed by the metrics of all its signals, the result kept until the next
+    # run (a study's loop): the run after the metrics stalled by 30-250 ms while a reference
+    # cycle kept the last history out of the pool, and a parallel region's threads spun
+    sims, mets = [], []
+    res = ridelab.simulate(car, **run_)
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        res = ridelab.simulate(car, **run_)
+        t1 = time.perf_counter()
+        res.metrics()
+        mets.append(time.perf_counter() - t1)
+        sims.append(t1 - t0)
+    cpu_pipe = _cpu(pipeline, max(3, repeat // 3))
+    cpu_sim = _cpu(lambda: ridelab.simulate(car, **run_), repeat)
+    cpu_metrics = _cpu(lambda: ridelab.simulate(car, **run_).metrics(), repeat)
     # wheel inputs alone: ridelab's, against np.interp of the numpy road to four wheels
     t = time_grid(20.0, 1e-3)
     road = parse_road("iso8608:C,seed=1")
@@ -294,6 +327,12 @@ def whole_figures(repeat: int) -> dict:
     return {"pipeline_s": t_pipe, "simulate_s": t_sim, "ratio": t_pipe / t_sim,
             "simulate_fresh_inputs_s": t_fresh, "ratio_fresh_inputs": t_pipe / t_fresh,
             "simulate_metrics_s": t_metrics, "ratio_metrics": t_pipe / t_metrics,
+            "simulate_after_metrics_s": statistics.median(sims),
+            "simulate_after_metrics_max_s": max(sims),
+            "metrics_after_simulate_s": statistics.median(mets),
+            "pipeline_cpu_s": cpu_pipe, "simulate_cpu_s": cpu_sim,
+            "simulate_metrics_cpu_s": cpu_metrics, "ratio_cpu": cpu_pipe / cpu_sim,
+            "ratio_metrics_cpu": cpu_pipe / cpu_metrics,
             "wheel_inputs_ms": 1e3 * t_wheels, "interp_ms": 1e3 * t_interp,
             "target_ratio": 20.0, "target_wheel_inputs_ms": 1.0}
 
@@ -320,20 +359,34 @@ def batch_thread_figures(count: int) -> dict:
 
 
 def duration_figures() -> dict:
-    """The sedan for 20 s to 1 h, five outputs' peak and RMS: seconds per simulated second."""
+    """The sedan for 20 s to 1 h, five outputs' peak and RMS: seconds per simulated second
+    (wall and CPU), whether the run went in chunks (`ridelab.simulation.engine.chunked`: only
+    the five outputs kept, not the 70-column history), the budget's estimate and the
+    process's peak resident memory after it."""
+    import resource
+
+    from ridelab import budget
+
     car = ridelab.preset("sedan")
     few = ["body.a", "seat.fl.a", "head.fl.a", "susp.fl.travel", "tire.fl.load"]
     out: dict = {}
     for duration in (20.0, 200.0, 2000.0, 3600.0):
-        t0 = time.perf_counter()
+        steps = budget.step_count(duration, 1e-3)
+        long = engine.chunked(steps)
+        t0, c0 = time.perf_counter(), time.process_time()
         try:
             ridelab.simulate(car, road="iso8608:C,seed=1", speed=20.0, duration=duration,
                              outputs=few).metrics()
         except ridelab.RidelabError as exc:  # the memory budget refuses it
             out[f"{duration:g}s"] = {"refused": str(exc)}
             continue
-        elapsed = time.perf_counter() - t0
-        out[f"{duration:g}s"] = {"wall_s": elapsed, "per_simulated_s": elapsed / duration}
+        elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
+        out[f"{duration:g}s"] = {
+            "wall_s": elapsed, "per_simulated_s": elapsed / duration,
+            "cpu_per_simulated_s": cpu / duration, "chunked": long,
+            "budget_estimate_mb": steps * budget.step_bytes(car, keep=len(few) if long else 0,
+                                                            history=not long) / 2**20,
+            "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
     return out
 
 

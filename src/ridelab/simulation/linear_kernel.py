@@ -28,25 +28,6 @@ SCAN_STRIDE = 16  # steps between the plausibility check's samples (a runaway la
 
 
 @nb.njit(cache=True)
-def _first_outside(z_out, rows, lo, hi, k0, k1):  # pragma: no cover - compiled
-    """The first step in k0 .. k1 - 1 at which a row's value leaves its interval, or -1;
-    the values of BLOCK steps at a time from one small product."""
-    n = rows.shape[0]
-    if n == 0:
-        return -1
-    rows_t = np.ascontiguousarray(rows.T)
-    values = np.empty((BLOCK, n))
-    for b in range(k0, k1, BLOCK):
-        m = min(BLOCK, k1 - b)
-        block = block_values(z_out, b, m, rows_t, values)
-        for k in range(m):
-            for i in range(n):
-                if block[k, i] < lo[i] or block[k, i] > hi[i]:
-                    return b + k
-    return -1
-
-
-@nb.njit(cache=True)
 def scan_steps(z_out, k0, k1, origin, counted_t, floor, sampled_t, count,
                peak):  # pragma: no cover - compiled
     """Fold the steps ``k0 .. k1 - 1`` of the history into the run's checks: ``count[i]``
@@ -56,7 +37,7 @@ def scan_steps(z_out, k0, k1, origin, counted_t, floor, sampled_t, count,
     ``origin`` of the run (a chunk of a long run)."""
     n, m = counted_t.shape[1], sampled_t.shape[1]
     nz = z_out.shape[1]
-    values = np.empty((BLOCK, n))
+    values = np.empty((BLOCK if n > 0 else 0, n))
     for b in range(k0, k1, BLOCK):
         steps = min(BLOCK, k1 - b)
         if n > 0:
@@ -68,11 +49,16 @@ def scan_steps(z_out, k0, k1, origin, counted_t, floor, sampled_t, count,
     if m == 0:
         return
     first = (k0 + origin + SCAN_STRIDE - 1) // SCAN_STRIDE * SCAN_STRIDE - origin
-    picked = np.empty((BLOCK, nz))  # the sampled steps, gathered for one product
-    found = np.empty((BLOCK, m))
-    for b in range(first, k1, BLOCK * SCAN_STRIDE):
+    if first >= k1:
+        return
+    # the sampled steps, gathered for one product (a small buffer: a block's 16 steps when
+    # called a block at a time)
+    size = min(BLOCK, (k1 - first + SCAN_STRIDE - 1) // SCAN_STRIDE)
+    picked = np.empty((size, nz))
+    found = np.empty((size, m))
+    for b in range(first, k1, size * SCAN_STRIDE):
         steps = 0
-        for k in range(b, min(b + BLOCK * SCAN_STRIDE, k1), SCAN_STRIDE):
+        for k in range(b, min(b + size * SCAN_STRIDE, k1), SCAN_STRIDE):
             picked[steps] = z_out[k]
             steps += 1
         block = block_values(picked, 0, steps, sampled_t, found)
@@ -127,6 +113,9 @@ def linear_pass(phi, partner, ga, gb, E, cols, x0, rows, lo, hi, counted_t, floo
     forcing = np.zeros((BLOCK, nx))
     x = x0.copy()
     xn = np.zeros(nx)
+    n_rows = rows.shape[0]
+    rows_t = np.ascontiguousarray(rows.T)
+    values = np.empty((BLOCK, n_rows))
     for b0 in range(0, nt, BLOCK):
         steps = min(BLOCK, nt - b0)
         if nc > 0:
@@ -159,7 +148,16 @@ def linear_pass(phi, partner, ga, gb, E, cols, x0, rows, lo, hi, counted_t, floo
             total += z_out[end - 1, i]
         # a linear recursion that leaves the finite numbers never returns
         bad = _first_non_finite_row(z_out, nx, b0, end) if not np.isfinite(total) else -1
-        outside = _first_outside(z_out, rows, lo, hi, b0, end)
+        outside = -1
+        if n_rows > 0:  # where an element would engage: the block's values, one product
+            block = block_values(z_out, b0, steps, rows_t, values)
+            for k in range(steps):
+                for i in range(n_rows):
+                    if block[k, i] < lo[i] or block[k, i] > hi[i]:
+                        outside = b0 + k
+                        break
+                if outside >= 0:
+                    break
         start = max(b0, fold_from)
         if outside >= 0 and (bad < 0 or outside <= bad):
             scan_steps(z_out, start, outside, origin, counted_t, floor, sampled_t, count, peak)
