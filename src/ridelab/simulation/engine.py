@@ -23,7 +23,7 @@ from ..budget import step_count
 from ..elements import curves
 from ..errors import ComputationError, InputError
 from ..hook import as_kernel_controller
-from ..law_kinds import LAW_LINEAR
+from ..law_kinds import LAW_LINEAR, LAW_PASSIVE
 from ..linear import LinearModel, unknown_name
 from ..params.vehicle import VehicleParams
 from ._pool import empty_history, give_back, return_when_collected
@@ -184,13 +184,23 @@ def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.nda
     dt = _check_time(time)
     split = Split.of(model)
     E, given = _exo_matrix(model, split, time.size, exogenous)
+    ctrl = as_kernel_controller(controller, model, dt)
+    passive = ctrl.law == LAW_PASSIVE and not ctrl.commands and not ctrl.measurements
+    key = (id(model), id(params), dt)
+    known = _PASSIVE.get(key) if passive and modal else None
+    if known is not None and known[0] is model and known[1] is params:
+        arrays, stops, (disc, T, partner, fastest) = known[2]
+        warn_if_coarse(fastest, dt)
+        state = np.zeros(len(model.states)) if x0 is None else np.asarray(x0, float).copy()
+        return Prepared(model, time, split, E, disc.phi, disc.g1, disc.g2, disc.gh,
+                        np.linalg.solve(T, state), dict(arrays), ctrl.name, partner, T, stops,
+                        given)
     rows = Rows(model, split)
     corners = {c.name: c for c in params.corners} if params else None
     if corners is None and model.catalogue.elements_of(CORRECTIONS):
         raise InputError("a model with nonlinear-element inputs needs the vehicle's params")
     elements, stops = pack_elements(rows, corners or {})
     arrays = {**elements, **pack_actuators(rows, corners, dt)}
-    ctrl = as_kernel_controller(controller, model, dt)
     arrays.update(pack_controller(ctrl, rows, dt))
     if ctrl.law == LAW_LINEAR and np.any(arrays["act_kind"][arrays["cmd_act"]] == ACT_SEMI):
         raise InputError(f"controller {ctrl.name!r} is linear: its commands are forces [N] or "
@@ -209,6 +219,10 @@ def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.nda
                      np.linalg.solve(T, state), arrays, ctrl.name, partner, T, stops, given)
         _check_stop_stability(p.phi, p.gh, arrays, dt)
         check_sampled_loop(p.phi, p.gh, arrays, ctrl, dt)
+        if passive:  # a study reruns one passive car: its arrays and checks are the same
+            _PASSIVE[key] = (model, params, (dict(arrays), stops, modal_form))
+            while len(_PASSIVE) > 8:
+                _PASSIVE.pop(next(iter(_PASSIVE)))
         return p
     disc = discretize(model.A, Be, Bh, dt)
     _check_stop_stability(disc.phi, disc.gh, arrays, dt)
@@ -218,6 +232,11 @@ def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.nda
 
 
 _MAX_MODAL_COND = 1e6  # above this the modal transform loses more than 1e-10 of accuracy
+
+#: the kernel's arrays of the last passive cars prepared (model, params, dt): a repeated run
+#: skips packing, transforming and checking them again (the model and params are kept, so
+#: their ids stay theirs)
+_PASSIVE: dict[tuple[int, int, float], tuple[Any, Any, Any]] = {}
 
 
 _Modal = tuple[Discretization, np.ndarray, np.ndarray, float]
@@ -508,65 +527,91 @@ _REACH, _ROAD_FACTOR = 10.0, 10.0
 _THROUGH_STOPS = 3.0
 
 
+_Layout = tuple[np.ndarray, np.ndarray, np.ndarray, list[str], np.ndarray, list[str],
+                np.ndarray, np.ndarray, list[int]]
+_LAYOUTS: dict[tuple[int, ...], tuple[tuple[Any, ...], _Layout]] = {}
+
+
+def _layout(p: Prepared, W: np.ndarray) -> _Layout:
+    """What `_Tally` checks, for a prepared run whose outputs are the rows ``W``: the counted
+    rows (transposed; which of them read states or exogenous inputs; their floors; corners),
+    the sampled rows (transposed; names; bounds as ``base + per_reach * reach`` [m]) and the
+    road heights' columns of ``E`` (the reach is their largest ``|value|``)."""
+    model, nx, ne = p.model, p.phi.shape[0], p.split.iexo.size
+    heights = set(model.catalogue.names("road.z", kind="input"))
+    roads = [i for i, n in enumerate(p.split.exo) if n in heights]
+    names = [s.name for s in model.catalogue.find(kind="output")
+             if s.unit == "m" and s.part in ("body", "wheel", "susp")]
+    sampled = [W[model.output_index(n)] for n in names]
+    base, per_reach = [_REACH] * len(names), [_ROAD_FACTOR] * len(names)
+    a = p.arrays
+    for i, limit in p.stops:  # travel rows of the corners with bump stops
+        row = np.zeros(p.width)
+        row[:nx], row[nx: nx + ne] = a["bs_rows"][i], a["bs_de"][i]
+        element = model.catalogue.element_of_input(p.split.held[int(a["bs_h"][i])])
+        names.append(element.reads["travel"] if element is not None else "susp.travel")
+        sampled.append(row)
+        base.append(_THROUGH_STOPS * limit)
+        per_reach.append(1.0)
+    on = {}
+    for j, o in zip(a["tyre_h"], a["tyre_on"], strict=True):
+        tyre = model.catalogue.element_of_input(p.split.held[int(j)])
+        if o and tyre is not None:
+            on[tyre.corner] = nx + ne + int(j)
+    counted, floor, corners = [], [], []
+    for total in model.derived_catalogue.find("tire.total_load", kind="derived"):
+        column = on.get(total.corner)
+        if column is not None:
+            # the unilateral tyre's correction is positive exactly while the wheel is off:
+            # minus it is <= the largest negative number
+            row = np.zeros(p.width)
+            row[column] = -1.0
+            counted.append(row)
+            floor.append(-5e-324)
+        else:  # total load = load + static <= 0
+            counted.append(W[model.output_index(total.sources[0])])
+            floor.append(-float(model.static[total.static]))
+        corners.append(total.corner)
+    counted_t = np.ascontiguousarray(np.array(counted).reshape(-1, p.width).T)
+    live = np.any(counted_t[: nx + ne] != 0.0, axis=0)  # rows on more than held inputs
+    sampled_t = np.ascontiguousarray(np.array(sampled).reshape(-1, p.width).T)
+    return (counted_t, live, np.array(floor, dtype=float), corners, sampled_t, names,
+            np.array(base, dtype=float), np.array(per_reach, dtype=float), roads)
+
+
 class _Tally:
     """The checks a run folds over its history (`linear_kernel.scan_steps`), a stretch of
     steps at a time: the steps each tyre spends off the ground, and the peaks of the
     displacements that tell a physically impossible state (`_scan`)."""
 
-    def __init__(self, counted: list[np.ndarray], floor: list[float], corners: list[str],
-                 sampled: list[np.ndarray], bounds: list[float], names: list[str],
-                 width: int, held: int) -> None:
-        self.counted_t = np.ascontiguousarray(np.array(counted).reshape(-1, width).T)
-        # the counted rows that read states or exogenous inputs (not only held inputs)
-        self.live = np.any(self.counted_t[:held] != 0.0, axis=0)
-        self.floor = np.array(floor, dtype=float)
-        self.corners = corners
-        self.sampled_t = np.ascontiguousarray(np.array(sampled).reshape(-1, width).T)
-        self.bounds = np.array(bounds, dtype=float)
-        self.names = names
-        self.count = np.zeros(len(corners), np.int64)
-        self.peak = np.zeros(len(names))
+    def __init__(self, layout: _Layout, reach: float) -> None:
+        (self.counted_t, self.live, self.floor, self.corners, self.sampled_t, self.names,
+         base, per_reach, _) = layout
+        self.bounds = base + per_reach * reach
+        self.count = np.zeros(len(self.corners), np.int64)
+        self.peak = np.zeros(len(self.names))
         self.linear = False  # the last run was linear: the held inputs stayed zero
 
     @classmethod
     def of(cls, p: Prepared, W: np.ndarray) -> _Tally:
-        """The checks of a prepared run whose outputs are the rows ``W`` on its history."""
-        model, nx, ne = p.model, p.phi.shape[0], p.split.iexo.size
-        heights = set(model.catalogue.names("road.z", kind="input"))
-        roads = [i for i, n in enumerate(p.split.exo) if n in heights]
-        reach = float(np.max(np.abs(p.E[:, roads]), initial=0.0)) if roads else 0.0
-        names = [s.name for s in model.catalogue.find(kind="output")
-                 if s.unit == "m" and s.part in ("body", "wheel", "susp")]
-        sampled = [W[model.output_index(n)] for n in names]
-        bounds = [_REACH + _ROAD_FACTOR * reach] * len(names)
+        """The checks of a prepared run whose outputs are the rows ``W`` on its history (the
+        layout of a repeated run's checks is reused: same model, transform and arrays)."""
         a = p.arrays
-        for i, limit in p.stops:  # travel rows of the corners with bump stops
-            row = np.zeros(p.width)
-            row[:nx], row[nx: nx + ne] = a["bs_rows"][i], a["bs_de"][i]
-            element = model.catalogue.element_of_input(p.split.held[int(a["bs_h"][i])])
-            names.append(element.reads["travel"] if element is not None else "susp.travel")
-            sampled.append(row)
-            bounds.append(_THROUGH_STOPS * limit + reach)
-        on = {}
-        for j, o in zip(a["tyre_h"], a["tyre_on"], strict=True):
-            tyre = model.catalogue.element_of_input(p.split.held[int(j)])
-            if o and tyre is not None:
-                on[tyre.corner] = nx + ne + int(j)
-        counted, floor, corners = [], [], []
-        for total in model.derived_catalogue.find("tire.total_load", kind="derived"):
-            column = on.get(total.corner)
-            if column is not None:
-                # the unilateral tyre's correction is positive exactly while the wheel is
-                # off: minus it is <= the largest negative number
-                row = np.zeros(p.width)
-                row[column] = -1.0
-                counted.append(row)
-                floor.append(-5e-324)
-            else:  # total load = load + static <= 0
-                counted.append(W[model.output_index(total.sources[0])])
-                floor.append(-float(model.static[total.static]))
-            corners.append(total.corner)
-        return cls(counted, floor, corners, sampled, bounds, names, p.width, nx + ne)
+        refs = (p.model, p.T, a["tyre_rows"], a["bs_rows"])
+        key = tuple(id(r) for r in refs)
+        known = _LAYOUTS.get(key)
+        if known is not None and all(x is y for x, y in zip(known[0], refs, strict=True)):
+            layout = known[1]
+        else:
+            layout = _layout(p, W)
+            _LAYOUTS[key] = (refs, layout)
+            while len(_LAYOUTS) > 8:
+                _LAYOUTS.pop(next(iter(_LAYOUTS)))
+        reach = 0.0
+        for j in layout[-1]:  # the road heights' columns
+            column = p.E[:, j]
+            reach = max(reach, float(column.max()), -float(column.min()))
+        return cls(layout, reach)
 
     def fold(self, Z: np.ndarray, k0: int, k1: int, origin: int = 0) -> None:
         """Fold the rows ``k0 .. k1 - 1`` of the history ``Z``, whose row 0 is the run's step
