@@ -266,15 +266,24 @@ class Signals(MutableMapping[str, np.ndarray]):
         if streamed:
             Z = self._stored_history()
             live = np.arange(Z.shape[1]) if self._live is None else self._live
-            Wt = np.ascontiguousarray(np.array([self._rows[n][live] for n in rows]).T)
-            index = {n: i for i, n in enumerate([*rows, *program])}
+            # signals with the same row are one column of the product (a suspension's rate
+            # is its actuator's velocity; all seats share the body's ax and ay)
+            index: dict[str, int] = {}
+            unique: dict[bytes, int] = {}
+            for n in rows:
+                row = np.ascontiguousarray(self._rows[n][live])
+                index[n] = unique.setdefault(row.tobytes(), len(unique))
+            Wt = np.ascontiguousarray(np.frombuffer(b"".join(unique), dtype=float).reshape(
+                len(unique), live.size).T)
+            for d, n in enumerate(program):  # after the product's columns, in order
+                index[n] = len(unique) + d
             rules = [self._derived[n] for n in program]
             kinds = np.array([fn.kind for _, fn in rules], dtype=np.int64)
             src_a = np.array([index[src[0]] for src, _ in rules], dtype=np.int64)
             src_b = np.array([index[src[-1]] for src, _ in rules], dtype=np.int64)
             consts = np.array([fn.constant for _, fn in rules])
             steps = next((fn.steps for _, fn in rules if fn.kind == INTEGRAL), np.zeros(0))
-            total = len(index)
+            total = len(unique) + len(program)
             p, ss = np.zeros(total), np.zeros(total)
             with np.errstate(invalid="ignore", over="ignore"):  # one thread: see the module
                 _fold_program(Z, live, Wt, kinds, src_a, src_b, consts, steps, 0, Z.shape[0],
