@@ -9,6 +9,7 @@ of simulated time span many of them; the reference is the same call with chunkin
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
@@ -117,3 +118,18 @@ def test_a_run_that_diverges_in_a_later_chunk_is_reported_at_its_time(monkeypatc
     # length, (1, 400) / 400.0012) are up to 400 times x: at most ln(400) / 400 = 15 ms earlier
     t = float(parts.split("t = ")[1].split(" s")[0])
     assert 1.7762 - 0.0150 <= t <= 1.7762 + 0.001
+
+
+def test_the_command_line_summarises_a_chunked_run_from_what_it_kept(monkeypatch, run_json,
+                                                                      tmp_path):
+    # the summary reads only the listed outputs: an actuator force without its velocity gets
+    # its RMS and peak, no power; the seat gets its comfort
+    monkeypatch.setattr(engine, "CHUNK_STEPS", 500)
+    data = run_json("simulate", "sedan", "--road", "iso8608:C,seed=1", "--duration", "2",
+                    "--outputs", "act.fl.force,seat.fl.a", "--out", str(tmp_path))
+    names = {m["metric"] for m in data["summary"]}
+    assert {"aw.seat.fl.a@Wk", "rms.act.fl.force", "peak.act.fl.force"} <= names
+    assert "energy.act.fl" not in names
+    assert data["metadata"]["kept"].startswith("a run of more than 1,000 steps")
+    assert set(data["peak"]) == {"act.fl.force", "seat.fl.a"}
+    assert pd.read_csv(tmp_path / "simulation.csv").shape == (2001, 3)

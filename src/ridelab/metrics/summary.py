@@ -138,8 +138,13 @@ def summarize(result: Any) -> list[Metric]:
                         Metric(f"lift_off.{c or 'tire'}", m.lift_off_fraction, "-")]
         elif sig.quantity == "act.force":
             base = f"act.{c}" if c else "act"  # the metric keys of conventions.md
-            a = actuator_metrics(result[name], result[signal_name("act.velocity", corner=c)],
-                                 result.time)
+            velocity = signal_name("act.velocity", corner=c)
+            if velocity not in result:  # a long run in chunks kept only the force
+                force = np.asarray(result[name], float)
+                out += [Metric(f"rms.{name}", float(np.sqrt(np.mean(force**2))), "N"),
+                        Metric(f"peak.{name}", float(np.max(np.abs(force))), "N")]
+                continue
+            a = actuator_metrics(result[name], result[velocity], result.time)
             out += [Metric(f"rms.{name}", a.force_rms, "N"),
                     Metric(f"peak.{name}", a.force_peak, "N"),
                     Metric(f"mean_power.{base}", a.power_mean, "W"),

@@ -16,6 +16,7 @@ OpenMP layer it spins afterwards, taking a core from the next run.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Iterator, MutableMapping, Sequence
+from typing import cast
 
 import numba as nb
 import numpy as np
@@ -277,12 +278,13 @@ class Signals(MutableMapping[str, np.ndarray]):
                 len(unique), live.size).T)
             for d, n in enumerate(program):  # after the product's columns, in order
                 index[n] = len(unique) + d
-            rules = [self._derived[n] for n in program]
-            kinds = np.array([fn.kind for _, fn in rules], dtype=np.int64)
-            src_a = np.array([index[src[0]] for src, _ in rules], dtype=np.int64)
-            src_b = np.array([index[src[-1]] for src, _ in rules], dtype=np.int64)
-            consts = np.array([fn.constant for _, fn in rules])
-            steps = next((fn.steps for _, fn in rules if fn.kind == INTEGRAL), np.zeros(0))
+            sources = [self._derived[n][0] for n in program]
+            rules = [cast(Rule, self._derived[n][1]) for n in program]  # `_program` checked
+            kinds = np.array([r.kind for r in rules], dtype=np.int64)
+            src_a = np.array([index[src[0]] for src in sources], dtype=np.int64)
+            src_b = np.array([index[src[-1]] for src in sources], dtype=np.int64)
+            consts = np.array([r.constant for r in rules])
+            steps = next((r.steps for r in rules if r.kind == INTEGRAL), np.zeros(0))
             total = len(unique) + len(program)
             p, ss = np.zeros(total), np.zeros(total)
             with np.errstate(invalid="ignore", over="ignore"):  # one thread: see the module
