@@ -29,7 +29,7 @@ from ..params.vehicle import VehicleParams
 from ._pool import empty_history, give_back, return_when_collected
 from .discrete import Discretization, discretize, discretize_modal, warn_if_coarse
 from .kernel import ACT_SEMI, run
-from .linear_kernel import linear_pass, scan_steps
+from .linear_kernel import SCAN_STRIDE, linear_pass
 from .packing import (
     CORRECTIONS,
     ROW_ARRAYS,
@@ -615,10 +615,18 @@ class _Tally:
 
     def fold(self, Z: np.ndarray, k0: int, k1: int, origin: int = 0) -> None:
         """Fold the rows ``k0 .. k1 - 1`` of the history ``Z``, whose row 0 is the run's step
-        ``origin``."""
+        ``origin``: what `linear_kernel.scan_steps` does inside the linear pass, in numpy (a
+        run of the general kernel; compiled, it would lengthen the general kernels' group by
+        a quarter, `warmup`)."""
+        if k1 <= k0:
+            return
         with np.errstate(invalid="ignore", over="ignore"):
-            scan_steps(Z, k0, k1, origin, self.counted_t, self.floor, self.sampled_t,
-                       self.count, self.peak)
+            if self.counted_t.shape[1]:
+                self.count += np.count_nonzero(Z[k0:k1] @ self.counted_t <= self.floor, axis=0)
+            first = (k0 + origin + SCAN_STRIDE - 1) // SCAN_STRIDE * SCAN_STRIDE - origin
+            if self.sampled_t.shape[1] and first < k1:
+                values = np.abs(Z[first:k1:SCAN_STRIDE] @ self.sampled_t)
+                np.maximum(self.peak, np.max(values, axis=0), out=self.peak)
 
 
 def _scan(p: Prepared, tally: _Tally) -> dict[str, float]:
