@@ -51,31 +51,17 @@ def fold_statistics(Z, Wt, k0, k1, peak, sumsq):  # pragma: no cover - compiled
         _fold(block_values(Z, b, n, Wt, Yt), n, peak, sumsq)
 
 
-@nb.njit(cache=True)
-def _fold_live(Z, live, Wt, k0, k1, peak, sumsq):  # pragma: no cover - compiled
-    """`fold_statistics` of rows ``Wt`` (len(live), m) on the columns ``live`` of ``Z`` only
-    (the others are zero in this run): each block of steps gathered, then one product."""
-    m, n_live = Wt.shape[1], live.size
-    picked = np.empty((BLOCK, n_live))
-    Yt = np.empty((BLOCK, m))
-    for b in range(k0, k1, BLOCK):
-        n = min(BLOCK, k1 - b)
-        for k in range(n):
-            row = Z[b + k]
-            for j in range(n_live):
-                picked[k, j] = row[live[j]]
-        _fold(block_values(picked, 0, n, Wt, Yt), n, peak, sumsq)
-
-
 PRODUCT, INTEGRAL, OFFSET = 0, 1, 2  # the rules of derived signals (`Rule`)
 
 
 @nb.njit(cache=True)
 def _fold_program(Z, live, Wt, kinds, src_a, src_b, consts, steps, k0, k1, carry, peak,
                   sumsq):  # pragma: no cover - compiled
-    """`_fold_live` of the rows ``Wt``, then of the derived signals computed from them step
-    by step (each a `Rule` of ``kinds``, reading earlier values by index ``src_a``,
-    ``src_b``; ``consts`` the offsets; ``steps`` the time steps of the integrals). ``carry``
+    """`fold_statistics` of the rows ``Wt`` (len(live), m) on the columns ``live`` of ``Z``
+    only (the others are zero in this run: each block of steps gathered, then one product),
+    then of the derived signals computed from them step by step (each a `Rule` of
+    ``kinds``, reading earlier values by index ``src_a``, ``src_b``; ``consts`` the offsets;
+    ``steps`` the time steps of the integrals). ``carry``
     holds the values of step k0 - 1 (the integrals' last values) and those of step k1 - 1 on
     return. Not reassociated: the integral's sums are numpy's (`Rule`) to the last bit."""
     m, n_live, nd = Wt.shape[1], live.size, kinds.size
