@@ -259,3 +259,26 @@ def test_histories_of_collected_results_are_reused_and_live_ones_never(monkeypat
     assert third.signals._history is not second.signals._history  # a live one never does
     np.testing.assert_array_equal(second["body.a"], kept)  # and the reused one is rewritten
     np.testing.assert_array_equal(third["body.a"], kept)
+
+
+def test_runs_and_metrics_from_several_threads_equal_the_serial_ones():
+    # the engine's caches (modal forms, passive arrays, check layouts, histories) are shared
+    # by every thread of a process
+    from concurrent.futures import ThreadPoolExecutor
+
+    cars = [ridelab.preset("sedan"), ridelab.preset("mathworks-quarter"),
+            ridelab.preset("sedan").modified({"suspension.front.damping": 2500.0})]
+    jobs = [(car, seed) for car in cars for seed in (1, 2)] * 2
+
+    def job(args):
+        car, seed = args
+        res = ridelab.simulate(car, road=f"iso8608:D,seed={seed}", duration=1.0)
+        return res.metrics(), res.metadata["wheel_lift_off"]
+
+    serial = [job(j) for j in jobs]
+    with ThreadPoolExecutor(4) as pool:
+        threaded = list(pool.map(job, jobs))
+    for (m, lift), (m2, lift2) in zip(serial, threaded, strict=True):
+        assert lift2 == lift
+        for stat in ("peak", "rms"):
+            assert m2[stat] == pytest.approx(m[stat], rel=1e-13, abs=1e-300)

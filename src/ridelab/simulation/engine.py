@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import threading
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -220,9 +221,7 @@ def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.nda
         _check_stop_stability(p.phi, p.gh, arrays, dt)
         check_sampled_loop(p.phi, p.gh, arrays, ctrl, dt)
         if passive:  # a study reruns one passive car: its arrays and checks are the same
-            _PASSIVE[key] = (model, params, (dict(arrays), stops, modal_form))
-            while len(_PASSIVE) > 8:
-                _PASSIVE.pop(next(iter(_PASSIVE)))
+            _remember(_PASSIVE, key, (model, params, (dict(arrays), stops, modal_form)))
         return p
     disc = discretize(model.A, Be, Bh, dt)
     _check_stop_stability(disc.phi, disc.gh, arrays, dt)
@@ -237,6 +236,16 @@ _MAX_MODAL_COND = 1e6  # above this the modal transform loses more than 1e-10 of
 #: skips packing, transforming and checking them again (the model and params are kept, so
 #: their ids stay theirs)
 _PASSIVE: dict[tuple[int, int, float], tuple[Any, Any, Any]] = {}
+_CACHE_LOCK = threading.Lock()
+
+
+def _remember(cache: dict[Any, Any], key: Any, value: Any, size: int = 8) -> None:
+    """Store in a small cache, dropping the oldest entries beyond ``size`` (thread-safe: runs
+    from several threads share the caches)."""
+    with _CACHE_LOCK:
+        cache[key] = value
+        while len(cache) > size:
+            cache.pop(next(iter(cache)))
 
 
 _Modal = tuple[Discretization, np.ndarray, np.ndarray, float]
@@ -604,9 +613,7 @@ class _Tally:
             layout = known[1]
         else:
             layout = _layout(p, W)
-            _LAYOUTS[key] = (refs, layout)
-            while len(_LAYOUTS) > 8:
-                _LAYOUTS.pop(next(iter(_LAYOUTS)))
+            _remember(_LAYOUTS, key, (refs, layout))
         reach = 0.0
         for j in layout[-1]:  # the road heights' columns
             column = p.E[:, j]
