@@ -133,3 +133,26 @@ def test_the_command_line_summarises_a_chunked_run_from_what_it_kept(monkeypatch
     assert data["metadata"]["kept"].startswith("a run of more than 1,000 steps")
     assert set(data["peak"]) == {"act.fl.force", "seat.fl.a"}
     assert pd.read_csv(tmp_path / "simulation.csv").shape == (2001, 3)
+
+
+def test_a_chunked_run_makes_its_input_matrix_chunk_by_chunk(monkeypatch):
+    # an hour's input matrix would be 350 MB of the sedan: the chunked run holds one chunk's
+    seen = []
+    prepare = engine.prepare
+
+    def spy(*args, **kwargs):
+        p = prepare(*args, **kwargs)
+        seen.append(p.E.shape[0])
+        return p
+
+    monkeypatch.setattr(engine, "prepare", spy)
+    monkeypatch.setattr(engine, "CHUNK_STEPS", 500)
+    res = ridelab.simulate(ridelab.preset("sedan"), road="iso8608:C,seed=1", duration=2.0,
+                           outputs=["body.a"])
+    assert seen == [501]
+    monkeypatch.setattr(engine, "CHUNK_STEPS", 10**9)
+    whole = ridelab.simulate(ridelab.preset("sedan"), road="iso8608:C,seed=1", duration=2.0,
+                             outputs=["body.a"])
+    assert seen[-1] == 2001
+    assert_allclose(res["body.a"], whole["body.a"], rtol=0,
+                    atol=ROUND_OFF * np.max(np.abs(whole["body.a"])))

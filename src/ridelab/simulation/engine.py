@@ -88,10 +88,12 @@ def _check_time(time: np.ndarray) -> float:
 
 
 def _exo_matrix(model: LinearModel, split: Split, nt: int,
-                exogenous: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """The kernel's input matrix (nt, ne), and the columns given (the others are zero)."""
-    E = np.zeros((nt, len(split.exo)))
-    given = []
+                exogenous: Mapping[str, np.ndarray], *,
+                steps: int | None = None) -> tuple[np.ndarray, np.ndarray, dict[int, np.ndarray]]:
+    """The kernel's input matrix (``steps`` rows of the nt, default all), the columns given
+    (the others are zero) and the checked input of each given column."""
+    E = np.zeros((nt if steps is None else steps, len(split.exo)))
+    given = {}
     for name, values in exogenous.items():
         if name not in split.exo:
             raise InputError(f"{name!r} is not an exogenous input of this model (its inputs: "
@@ -103,9 +105,18 @@ def _exo_matrix(model: LinearModel, split: Split, nt: int,
         # a finite sum is the quick test (a NaN or Inf makes it non-finite)
         if not np.isfinite(arr.sum()) and not np.all(np.isfinite(arr)):
             raise InputError(f"input {name!r} has NaN or Inf values", where="inputs")
-        E[:, split.exo.index(name)] = arr
-        given.append(split.exo.index(name))
-    return E, np.array(sorted(given), dtype=np.int64)
+        given[split.exo.index(name)] = arr
+    for j, arr in given.items():
+        E[:, j] = arr[: E.shape[0]]
+    return E, np.array(sorted(given), dtype=np.int64), given
+
+
+def _inputs_of(p: Prepared, k0: int, k1: int) -> np.ndarray:
+    """Steps ``k0 .. k1 - 1`` of the input matrix of a run prepared without it (in chunks)."""
+    E = np.zeros((k1 - k0, p.split.iexo.size))
+    for j, arr in (p.inputs or {}).items():
+        E[:, j] = arr[k0:k1]
+    return E
 
 
 def _check_stop_stability(phi: np.ndarray, gh: np.ndarray, arrays: Mapping[str, Any],
@@ -149,6 +160,9 @@ class Prepared:
     T: np.ndarray | None = None
     stops: tuple[tuple[int, float], ...] = ()
     given: np.ndarray | None = None  # the columns of E given (the others are zero); None: all
+    #: the given inputs by column of E, for a run whose E is made chunk by chunk (E then has
+    #: the first chunk's rows only)
+    inputs: dict[int, np.ndarray] | None = None
 
     def kernel_args(self) -> dict[str, Any]:
         """The kernel's arguments (`ridelab.simulation.kernel.run`) but ``z_out``."""
@@ -175,16 +189,22 @@ class Prepared:
 
 def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.ndarray], *,
             params: VehicleParams | None = None, controller: Any = None,
-            x0: np.ndarray | None = None, modal: bool = True) -> Prepared:
+            x0: np.ndarray | None = None, modal: bool = True,
+            chunk: int | None = None) -> Prepared:
     """Check the inputs and build the kernel's arrays for one run (see `simulate_inputs`).
 
     With ``modal`` (default) the run uses real modal coordinates when A's eigenvectors are
     well conditioned: the same exact discretisation, two multiplications per state and step.
+    With ``chunk`` the input matrix holds only that many steps, the run in chunks makes the
+    others (`_inputs_of`): an hour's matrix is 350 MB, whose first touch took seconds.
     """
     time = np.asarray(time, dtype=float)
     dt = _check_time(time)
     split = Split.of(model)
-    E, given = _exo_matrix(model, split, time.size, exogenous)
+    E, given_cols, inputs = _exo_matrix(model, split, time.size, exogenous,
+                                        steps=None if chunk is None else min(chunk, time.size))
+    given = given_cols
+    kept = inputs if chunk is not None else None
     ctrl = as_kernel_controller(controller, model, dt)
     passive = ctrl.law == LAW_PASSIVE and not ctrl.commands and not ctrl.measurements
     key = (id(model), id(params), dt)
@@ -195,7 +215,7 @@ def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.nda
         state = np.zeros(len(model.states)) if x0 is None else np.asarray(x0, float).copy()
         return Prepared(model, time, split, E, disc.phi, disc.g1, disc.g2, disc.gh,
                         np.linalg.solve(T, state), dict(arrays), ctrl.name, partner, T, stops,
-                        given)
+                        given, kept)
     rows = Rows(model, split)
     corners = {c.name: c for c in params.corners} if params else None
     if corners is None and model.catalogue.elements_of(CORRECTIONS):
@@ -217,7 +237,8 @@ def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.nda
         for name in ROW_ARRAYS:
             arrays[name] = np.ascontiguousarray(arrays[name] @ T)
         p = Prepared(model, time, split, E, disc.phi, disc.g1, disc.g2, disc.gh,
-                     np.linalg.solve(T, state), arrays, ctrl.name, partner, T, stops, given)
+                     np.linalg.solve(T, state), arrays, ctrl.name, partner, T, stops, given,
+                     kept)
         _check_stop_stability(p.phi, p.gh, arrays, dt)
         check_sampled_loop(p.phi, p.gh, arrays, ctrl, dt)
         if passive:  # a study reruns one passive car: its arrays and checks are the same
@@ -227,7 +248,7 @@ def prepare(model: LinearModel, time: np.ndarray, exogenous: Mapping[str, np.nda
     _check_stop_stability(disc.phi, disc.gh, arrays, dt)
     check_sampled_loop(disc.phi, disc.gh, arrays, ctrl, dt)
     return Prepared(model, time, split, E, disc.phi, disc.g1, disc.g2, disc.gh, state, arrays,
-                    ctrl.name, np.zeros(0, np.int64), None, stops, given)
+                    ctrl.name, np.zeros(0, np.int64), None, stops, given, kept)
 
 
 _MAX_MODAL_COND = 1e6  # above this the modal transform loses more than 1e-10 of accuracy
@@ -346,10 +367,13 @@ def simulate_inputs(model: LinearModel, time: np.ndarray,
     names = None if outputs is None else tuple(outputs)
     if names is not None:  # an unknown name fails before the run
         _check_outputs(model, names)
-    p = prepare(model, time, exogenous, params=params, controller=kernel_form, x0=x0)
+    long = (names is not None and stepped is None and not kernel_form.commands
+            and chunked(np.asarray(time).size))
+    p = prepare(model, time, exogenous, params=params, controller=kernel_form, x0=x0,
+                chunk=CHUNK_STEPS + 1 if long else None)
     W = p.W
     tally = _Tally.of(p, W)
-    if names is not None and stepped is None and chunked(p.time.size, p.arrays["cmd_act"].size):
+    if long and names is not None and p.arrays["cmd_act"].size == 0:
         kept = _run_chunked(p, W, tally, _signal_rows(model, W, p.split, p.time), names)
         meta = _metadata(p, model, metadata, _scan(p, tally), None, noise)
         meta["kept"] = (f"a run of more than {2 * CHUNK_STEPS:,} steps that names its outputs "
@@ -473,7 +497,7 @@ def _run(p: Prepared, Z: np.ndarray, tally: _Tally | None = None, *, k0: int = 0
     tally = tally if tally is not None else _Tally.of(p, p.W)
     args = p.kernel_args()
     n = Z.shape[0]
-    E = p.E[k0: k0 + n]
+    E = p.E[k0: k0 + n] if p.inputs is None else _inputs_of(p, k0, k0 + n)
     x0 = args["x0"] if x0 is None else x0
     start, folded = 0, fold_from
     if p.partner.size and p.arrays["cmd_act"].size == 0:
@@ -616,8 +640,9 @@ class _Tally:
             _remember(_LAYOUTS, key, (refs, layout))
         reach = 0.0
         for j in layout[-1]:  # the road heights' columns
-            column = p.E[:, j]
-            reach = max(reach, float(column.max()), -float(column.min()))
+            column = p.E[:, j] if p.inputs is None else p.inputs.get(j)
+            if column is not None:
+                reach = max(reach, float(column.max()), -float(column.min()))
         return cls(layout, reach)
 
     def fold(self, Z: np.ndarray, k0: int, k1: int, origin: int = 0) -> None:
