@@ -532,7 +532,25 @@ def _engagement(p: Prepared) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Rows on the history ``[x, e, h]`` and the intervals inside which each nonlinear
     element stays idle: tyre load above minus the static load (lift-off on), a correction
     curve's argument where the curve is zero (bump-stop travel within the travel limit; a
-    damper curve where it equals its tangent)."""
+    damper curve where it equals its tangent). A repeated passive run's arrays are the same
+    objects (`prepare`): their rows are made once."""
+    a = p.arrays
+    refs = tuple(a[n] for n in _ENGAGEMENT_ARRAYS)
+    key = (*(id(r) for r in refs), p.width)
+    known = _ENGAGEMENTS.get(key)
+    if known is not None and all(x is y for x, y in zip(known[0], refs, strict=True)):
+        return known[1]
+    made = _engagement_rows(p)
+    _remember(_ENGAGEMENTS, key, (refs, made))
+    return made
+
+
+_ENGAGEMENT_ARRAYS = ("tyre_on", "tyre_rows", "tyre_de", "tyre_static", "bs_rows", "bs_de",
+                      "bs_x", "bs_f", "bs_h")
+_ENGAGEMENTS: dict[tuple[int, ...], tuple[tuple[Any, ...], Any]] = {}
+
+
+def _engagement_rows(p: Prepared) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     a = p.arrays
     on = a["tyre_on"]
     n_tyres = int(np.count_nonzero(on))
