@@ -370,6 +370,10 @@ def duration_figures() -> dict:
     car = ridelab.preset("sedan")
     few = ["body.a", "seat.fl.a", "head.fl.a", "susp.fl.travel", "tire.fl.load"]
     out: dict = {}
+    # the kernels loaded from their cache and every path taken once (whole and in chunks)
+    for warm in (1.0, 40.0):
+        ridelab.simulate(car, road="iso8608:C,seed=2", speed=20.0, duration=warm,
+                         outputs=few).metrics()
     for duration in (20.0, 200.0, 2000.0, 3600.0):
         steps = budget.step_count(duration, 1e-3)
         long = engine.chunked(steps)
