@@ -156,3 +156,30 @@ def test_a_chunked_run_makes_its_input_matrix_chunk_by_chunk(monkeypatch):
     assert seen[-1] == 2001
     assert_allclose(res["body.a"], whole["body.a"], rtol=0,
                     atol=ROUND_OFF * np.max(np.abs(whole["body.a"])))
+
+
+def test_runs_allocate_without_huge_page_advice_and_restore_it():
+    from ridelab.simulation import _pool
+
+    switch = _pool._switch
+    if switch is None:
+        pytest.skip("this numpy has no switch for its huge-page advice")
+
+    def advice() -> bool:
+        now = bool(switch(True))
+        switch(now)
+        return now
+
+    before = switch(True)
+    try:
+        with _pool.small_pages():
+            assert advice() is False
+            with _pool.small_pages():
+                assert advice() is False
+            assert advice() is False  # the outer one still holds
+        assert advice() is True
+        with pytest.raises(ridelab.InputError):
+            ridelab.simulate(ridelab.preset("mathworks-quarter"), duration=-1.0)
+        assert advice() is True  # restored after a refused run
+    finally:
+        switch(before)

@@ -17,6 +17,7 @@ from ..roads.enveloping import enveloped_inputs
 from ..roads.wheels import SpeedProfile, cached_wheel_inputs
 from ..units import parse_quantity
 from ..vehicle import Vehicle, track_width, vehicle_wheels
+from ._pool import small_pages
 from .engine import chunked, simulate_inputs, time_grid
 from .result import SimResult
 from .sensors import Sensors, is_look_ahead, look_ahead, parse_sensors
@@ -92,90 +93,91 @@ def simulate(car: Vehicle, *, road: str | Road = "flat", speed: SpeedProfile = 2
     -------
     SimResult
     """
-    _check_arguments(car, maneuver, outputs)
-    if not isinstance(linear, bool | np.bool_):  # linear="no" would run linear
-        raise InputError(f"linear={linear!r} must be True or False", where="linear")
-    for name, seconds in (("duration", duration), ("dt", dt)):
-        if isinstance(seconds, bool | np.bool_):  # True would be taken as 1 s
-            raise InputError(f"{name}={seconds!r} is not a time [s]", where=name)
-    model = car.linear_model() if linear else car.simulation_model()
-    if x0 is not None:
-        _check_state(x0, len(model.states))
-    # a long passive run that asks for some outputs runs in chunks and keeps only those
-    passive = controller is None or (isinstance(controller, str) and controller == "passive")
-    long = (passive and outputs is not None and not isinstance(outputs, str)
-            and chunked(step_count(duration, dt)))
-    time = time_grid(duration, dt, bytes_per_step=step_bytes(
-        car, linear=linear, keep=len(outputs) if long and outputs is not None else 0,
-        history=not long))
-    profile = parse_road(road)  # fitted to the car's track and the run by wheel_inputs
-    loads: dict[str, np.ndarray] = {}
-    driven = maneuver is not None and _is_driver(maneuver)
-    if driven and car.model != "full":
-        _refuse_road_plane(car, str(maneuver))
-    if maneuver is not None and not driven:
-        man = _maneuver(car, maneuver, time, _speed(speed))
-        speed = man.speed
-        known = car.linear_model().inputs  # a half car has one of the two load inputs
-        loads = {k: v for k, v in man.signals().items() if k in known}
-    drive_ax = None
-    if driven:  # the driver's speed profile: given, or the manoeuvre's ax from a constant one
-        from ..maneuvers.library import driver_speed
+    with small_pages():  # the run's arrays: see `small_pages`
+        _check_arguments(car, maneuver, outputs)
+        if not isinstance(linear, bool | np.bool_):  # linear="no" would run linear
+            raise InputError(f"linear={linear!r} must be True or False", where="linear")
+        for name, seconds in (("duration", duration), ("dt", dt)):
+            if isinstance(seconds, bool | np.bool_):  # True would be taken as 1 s
+                raise InputError(f"{name}={seconds!r} is not a time [s]", where=name)
+        model = car.linear_model() if linear else car.simulation_model()
+        if x0 is not None:
+            _check_state(x0, len(model.states))
+        # a long passive run that asks for some outputs runs in chunks and keeps only those
+        passive = controller is None or (isinstance(controller, str) and controller == "passive")
+        long = (passive and outputs is not None and not isinstance(outputs, str)
+                and chunked(step_count(duration, dt)))
+        time = time_grid(duration, dt, bytes_per_step=step_bytes(
+            car, linear=linear, keep=len(outputs) if long and outputs is not None else 0,
+            history=not long))
+        profile = parse_road(road)  # fitted to the car's track and the run by wheel_inputs
+        loads: dict[str, np.ndarray] = {}
+        driven = maneuver is not None and _is_driver(maneuver)
+        if driven and car.model != "full":
+            _refuse_road_plane(car, str(maneuver))
+        if maneuver is not None and not driven:
+            man = _maneuver(car, maneuver, time, _speed(speed))
+            speed = man.speed
+            known = car.linear_model().inputs  # a half car has one of the two load inputs
+            loads = {k: v for k, v in man.signals().items() if k in known}
+        drive_ax = None
+        if driven:  # the driver's speed profile: given, or the manoeuvre's ax from a constant one
+            from ..maneuvers.library import driver_speed
 
-        speed, drive_ax = driver_speed(str(maneuver), time, _on_grid(_speed(speed), time))
-    # a repeated run of the same road, speed and grid takes the first run's inputs
-    inputs = cached_wheel_inputs(profile, vehicle_wheels(car), time, speed=_speed(speed))
-    inputs = enveloped_inputs(inputs, vehicle_wheels(car), [c.tire.tandem_cam()
-                                                            for c in car.params.corners])
-    if isinstance(controller, str) and controller != "passive":
-        from ..controllers import parse_controller
+            speed, drive_ax = driver_speed(str(maneuver), time, _on_grid(_speed(speed), time))
+        # a repeated run of the same road, speed and grid takes the first run's inputs
+        inputs = cached_wheel_inputs(profile, vehicle_wheels(car), time, speed=_speed(speed))
+        inputs = enveloped_inputs(inputs, vehicle_wheels(car), [c.tire.tandem_cam()
+                                                                for c in car.params.corners])
+        if isinstance(controller, str) and controller != "passive":
+            from ..controllers import parse_controller
 
-        controller = parse_controller(controller, car)
-    noise = parse_sensors(sensors)
-    ahead = _look_ahead(car, controller, inputs)
-    if isinstance(controller, Controller) and controller.commands:
-        from ..controllers import LinearController, closed_loop
+            controller = parse_controller(controller, car)
+        noise = parse_sensors(sensors)
+        ahead = _look_ahead(car, controller, inputs)
+        if isinstance(controller, Controller) and controller.commands:
+            from ..controllers import LinearController, closed_loop
 
-        if isinstance(controller, LinearController):
-            closed_loop(car.linear_model(), controller)  # refuses an unstable loop, naming it
-    road_seen = inputs.road or profile  # the road fitted to the run (length, track width)
-    meta = {"road": road_seen.spec, "seed": getattr(road_seen, "seed", None),
-            "warnings": list(inputs.warnings),
-            "speed": float(np.mean(inputs.speed)), "vehicle": car.name, "maneuver": maneuver,
-            "travel_limit": {c.name: c.suspension.travel_limit for c in car.params.corners
-                             if c.suspension.travel_limit is not None}}
-    if isinstance(outputs, str):
-        raise InputError(f"outputs={outputs!r} must be a sequence of signal names, not one "
-                         "string (e.g. outputs=['body.a'])", where="outputs")
-    asked = None if outputs is None else list(outputs)
-    if asked is not None and not asked:
-        raise InputError("name at least one signal", where="outputs")
-    plain = None if asked is None else [n for n in asked if n != "speed"]
-    if driven:
-        from ..maneuvers.road_plane import PLANE_SIGNALS
-        from .coupled import simulate_driven
+            if isinstance(controller, LinearController):
+                closed_loop(car.linear_model(), controller)  # refuses an unstable loop, naming it
+        road_seen = inputs.road or profile  # the road fitted to the run (length, track width)
+        meta = {"road": road_seen.spec, "seed": getattr(road_seen, "seed", None),
+                "warnings": list(inputs.warnings),
+                "speed": float(np.mean(inputs.speed)), "vehicle": car.name, "maneuver": maneuver,
+                "travel_limit": {c.name: c.suspension.travel_limit for c in car.params.corners
+                                 if c.suspension.travel_limit is not None}}
+        if isinstance(outputs, str):
+            raise InputError(f"outputs={outputs!r} must be a sequence of signal names, not one "
+                             "string (e.g. outputs=['body.a'])", where="outputs")
+        asked = None if outputs is None else list(outputs)
+        if asked is not None and not asked:
+            raise InputError("name at least one signal", where="outputs")
+        plain = None if asked is None else [n for n in asked if n != "speed"]
+        if driven:
+            from ..maneuvers.road_plane import PLANE_SIGNALS
+            from .coupled import simulate_driven
 
-        wanted = None if plain is None else (
-            *(o for o in plain if o not in PLANE_SIGNALS),
-            *(f"tire.{c.name}.load" for c in car.params.corners))
-        res = simulate_driven(car, str(maneuver), time, np.asarray(inputs.speed, float),
-                              ax=drive_ax, run=lambda exo: simulate_inputs(
-            model, time, {**inputs.signals(), **ahead, **exo}, params=car.params,
-            controller=controller, x0=x0, metadata=meta, outputs=wanted, sensors=noise),
-            outputs=asked)
-    else:
-        exo = model.inputs_of_kind("road.z")[0]  # when only speed is asked
-        res = simulate_inputs(model, time, {**inputs.signals(), **ahead, **loads},
-                              params=car.params, controller=controller, x0=x0, metadata=meta,
-                              outputs=None if plain is None else (plain or [exo]),
-                              sensors=noise)
-    signals = cast("Signals", res.signals)  # SimResult makes its signals a Signals
-    if maneuver is not None and (asked is None or "speed" in asked):
-        signals.update({"speed": np.asarray(inputs.speed, float)})
-        cast("dict[str, str]", res.units)["speed"] = "m/s"
-    if asked is not None:  # exactly what was asked for is listed, in that order
-        signals.show(asked)
-    return dataclasses.replace(res, vehicle=car)
+            wanted = None if plain is None else (
+                *(o for o in plain if o not in PLANE_SIGNALS),
+                *(f"tire.{c.name}.load" for c in car.params.corners))
+            res = simulate_driven(car, str(maneuver), time, np.asarray(inputs.speed, float),
+                                  ax=drive_ax, run=lambda exo: simulate_inputs(
+                model, time, {**inputs.signals(), **ahead, **exo}, params=car.params,
+                controller=controller, x0=x0, metadata=meta, outputs=wanted, sensors=noise),
+                outputs=asked)
+        else:
+            exo = model.inputs_of_kind("road.z")[0]  # when only speed is asked
+            res = simulate_inputs(model, time, {**inputs.signals(), **ahead, **loads},
+                                  params=car.params, controller=controller, x0=x0, metadata=meta,
+                                  outputs=None if plain is None else (plain or [exo]),
+                                  sensors=noise)
+        signals = cast("Signals", res.signals)  # SimResult makes its signals a Signals
+        if maneuver is not None and (asked is None or "speed" in asked):
+            signals.update({"speed": np.asarray(inputs.speed, float)})
+            cast("dict[str, str]", res.units)["speed"] = "m/s"
+        if asked is not None:  # exactly what was asked for is listed, in that order
+            signals.show(asked)
+        return dataclasses.replace(res, vehicle=car)
 
 
 def _check_arguments(car: object, maneuver: object, outputs: object) -> None:
