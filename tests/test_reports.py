@@ -52,3 +52,20 @@ def test_report_renders_in_headless_chromium(result, tmp_path):
     dom = subprocess.run([*cmd[:-3], "--dump-dom", path.as_uri()], check=True,
                          capture_output=True, text=True, timeout=120).stdout
     assert dom.count("<img") >= 4
+
+
+def test_report_of_a_run_that_kept_some_outputs(run_cli, tmp_path):
+    """A run that kept some outputs draws the groups it has (it exited 2, "name at least one
+    signal to plot"); one with none of the usual groups draws its own signals."""
+    path = tmp_path / "r.html"
+    code, _out, err = run_cli("simulate", "sedan", "--duration", "2", "--outputs",
+                              "act.fl.force,seat.fl.a", "--report", str(path))
+    assert code == 0, err
+    assert "Vertical accelerations" in path.read_text(encoding="utf-8")
+    # 40 s: a chunked run, which keeps only the output named (a shorter one computes any)
+    res = ridelab.simulate(ridelab.preset("sedan"), duration=40.0, outputs=["wheel.fl.z"])
+    assert res.names == ("wheel.fl.z",)
+    assert "body.a" not in res
+    html = res.report(tmp_path / "w.html").read_text(encoding="utf-8")
+    assert "Signals of the run" in html
+    assert "Vertical accelerations" not in html

@@ -83,14 +83,18 @@ def simulation_report(result: Any, path: str | os.PathLike[str], *,
     report.figure(comfort_figure(metrics), "Weighted RMS at the body, floor, seats and heads")
     report.heading("Time histories")
     vertical = [n for n in ("body.a", "seat.fl.a", "head.fl.a") if n in result]
-    report.figure(plot_time_histories(result, vertical), "Vertical accelerations")
     travel = list(result.names_of("susp.travel"))
     loads = list(result.names_of("tire.total_load"))
-    report.figure(plot_time_histories(result, travel + loads),
-                  "Suspension travel and total tyre loads")
     acts = list(result.names_of(("act.force", "act.power")))
-    if acts and any(result.peak(n) > 0 for n in acts):
-        report.figure(plot_time_histories(result, acts), "Actuator force and power")
+    acts = acts if any(result.peak(n) > 0 for n in acts) else []
+    figures = [(vertical, "Vertical accelerations"),
+               (travel + loads, "Suspension travel and total tyre loads"),
+               (acts, "Actuator force and power")]
+    if not any(names for names, _ in figures):  # a run that kept other signals: those
+        figures = [(list(result.names)[:8], "Signals of the run")]
+    for names, caption in figures:
+        if names:  # a run that kept some outputs (--outputs) draws the groups it has
+            report.figure(plot_time_histories(result, names), caption)
     report.heading("Metrics")
     report.table([m.to_dict() for m in metrics])
     return report.write(path)
