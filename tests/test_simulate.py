@@ -292,7 +292,8 @@ def test_batch_variants_share_their_road_inputs_and_table_dampers_run_as_alone(m
 def test_step_too_coarse_for_stiff_bump_stops_is_refused():
     raw = preset_dict("mathworks-quarter")
     raw["suspension"].update(travel_limit=0.02, bump_stop_stiffness=5e8)
-    with pytest.raises(ridelab.InputError, match="too coarse for the bump stops"):
+    with pytest.raises(ridelab.InputError, match=r"too coarse for the nonlinear elements' "
+                                                 r"characteristics \(bump stops, spring, "):
         simulate(vehicle_from(raw), road="bump", speed=10.0, duration=1.0, dt=1e-3)
 
 

@@ -121,8 +121,9 @@ def _inputs_of(p: Prepared, k0: int, k1: int) -> np.ndarray:
 
 def _check_stop_stability(phi: np.ndarray, gh: np.ndarray, arrays: Mapping[str, Any],
                           dt: float) -> None:
-    """Refuse a step at which engaged bump stops, held over a step, make the recursion
-    unstable (spectral radius of the loop with every curve on its steepest segment > 1)."""
+    """Refuse a step at which engaged characteristics (bump stops, spring, damper and
+    anti-roll-bar curves), held over a step, make the recursion unstable (spectral radius of
+    the loop with every curve on its steepest segment > 1)."""
     rows, cols = arrays["bs_rows"], arrays["bs_h"]
     if cols.size == 0:
         return
@@ -131,10 +132,11 @@ def _check_stop_stability(phi: np.ndarray, gh: np.ndarray, arrays: Mapping[str, 
     loop = phi - gh[:, cols] @ (k[:, None] * rows)
     radius = float(np.max(np.abs(np.linalg.eigvals(loop))))
     if radius > 1.0 + 1e-9:
-        raise InputError(f"dt = {dt:g} s is too coarse for the bump stops (stiffness up to "
-                         f"{k.max():.4g} N/m): the discrete loop is unstable (spectral radius "
-                         f"{radius:.4g}); use a smaller dt or a softer bump_stop_stiffness",
-                         where="dt")
+        raise InputError(f"dt = {dt:g} s is too coarse for the nonlinear elements' "
+                         "characteristics (bump stops, spring, damper or anti-roll-bar curves; "
+                         f"the steepest slope {k.max():.4g} N/m or N s/m): the discrete loop is "
+                         f"unstable (spectral radius {radius:.4g}); use a smaller dt or a softer "
+                         "characteristic (e.g. bump_stop_stiffness)", where="dt")
 
 
 @dataclass(frozen=True)
