@@ -32,7 +32,7 @@ if TYPE_CHECKING:
     from .linear import LinearModel
 
 __all__ = ["STATE_PREFIX", "Controller", "KernelController", "as_kernel_controller",
-           "discretise_linear", "measured_state", "pack_linear", "passive_kernel",
+           "discretise_linear", "linear_law", "measured_state", "pack_linear", "passive_kernel",
            "state_measurement"]
 
 #: prefix of a measurement name that reads a model state itself: ``state:body.z``
@@ -246,5 +246,28 @@ def discretise_linear(name: str, A: np.ndarray, B: np.ndarray, C: np.ndarray, D:
 
         Ad, Bd, Cd, Dd, _ = scipy.signal.cont2discrete((A, B, C, D), sample_time,
                                                        method="foh")
-    return KernelController(name, tuple(measurements), tuple(commands), sample_time,
-                            LAW_LINEAR, pack_linear(Ad, Bd, Cd, Dd), np.zeros(nc))
+    return linear_law(name, Ad, Bd, Cd, Dd, measurements, commands, sample_time)
+
+
+def linear_law(name: str, Ad: np.ndarray, Bd: np.ndarray, Cd: np.ndarray, Dd: np.ndarray,
+               measurements: tuple[str, ...], commands: tuple[str, ...],
+               sample_time: float) -> KernelController:
+    """The kernel's discrete linear law ``u = Cd xc + Dd y``, ``xc <- Ad xc + Bd y`` run every
+    ``sample_time`` [s], from rest.
+
+    Parameters
+    ----------
+    name : str
+        the controller's name.
+    Ad, Bd, Cd, Dd : ndarray
+        the discrete law [state per state, state per measurement unit, command unit per
+        state, command unit per measurement unit].
+    measurements : tuple of str
+        the model outputs it reads (``y``), in order.
+    commands : tuple of str
+        the actuator inputs it drives (``u``), in order.
+    sample_time : float
+        [s].
+    """
+    return KernelController(name, tuple(measurements), tuple(commands), float(sample_time),
+                            LAW_LINEAR, pack_linear(Ad, Bd, Cd, Dd), np.zeros(Ad.shape[0]))

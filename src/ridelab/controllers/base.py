@@ -21,10 +21,9 @@ from ..hook import (
     Controller,
     KernelController,
     discretise_linear,
-    pack_linear,
+    linear_law,
     state_measurement,
 )
-from ..law_kinds import LAW_LINEAR
 
 if TYPE_CHECKING:
     from ..linear import LinearModel
@@ -55,6 +54,25 @@ def _matrix(value: Any, shape: tuple[int, int], key: str, where: str) -> np.ndar
         raise InputError(f"{key} has a NaN or infinite entry", where=where)
     array.setflags(write=False)
     return array
+
+
+def _check_law(law: Any, keys: tuple[str, str, str, str]) -> str:
+    """Validate a state-space law in place (`LinearController`, `SampledController`): its
+    names as tuples, unique; its four matrices ``keys`` (dynamics, measurement input, command
+    output, feedthrough) finite, read-only and shaped by its states, measurements and commands.
+    Returns the ``where`` of its messages."""
+    where = f"controller {law.name}"
+    object.__setattr__(law, "measurements", tuple(law.measurements))
+    object.__setattr__(law, "commands", tuple(law.commands))
+    a = getattr(law, keys[0])
+    nc = int(np.shape(a)[0]) if np.ndim(a) == 2 else 0
+    ny, nu = len(law.measurements), len(law.commands)
+    for key, shape in zip(keys, ((nc, nc), (nc, ny), (nu, nc), (nu, ny)), strict=True):
+        object.__setattr__(law, key, _matrix(getattr(law, key), shape, key, where))
+    for kind, names in (("measurement", law.measurements), ("command", law.commands)):
+        if len(set(names)) != len(names):
+            raise InputError(f"{kind} names must be unique: {names}", where=where)
+    return where
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,17 +118,7 @@ class LinearController:
     info: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        where = f"controller {self.name}"
-        object.__setattr__(self, "measurements", tuple(self.measurements))
-        object.__setattr__(self, "commands", tuple(self.commands))
-        nc = int(np.shape(self.A)[0]) if np.ndim(self.A) == 2 else 0
-        ny, nu = len(self.measurements), len(self.commands)
-        shapes = {"A": (nc, nc), "B": (nc, ny), "C": (nu, nc), "D": (nu, ny)}
-        for key, shape in shapes.items():
-            object.__setattr__(self, key, _matrix(getattr(self, key), shape, key, where))
-        for kind, names in (("measurement", self.measurements), ("command", self.commands)):
-            if len(set(names)) != len(names):
-                raise InputError(f"{kind} names must be unique: {names}", where=where)
+        where = _check_law(self, ("A", "B", "C", "D"))
         if self.sample_time is not None and not self.sample_time > 0.0:
             raise InputError(f"sample_time must be positive or None, got {self.sample_time}",
                              where=where)
@@ -206,14 +214,7 @@ class SampledController:
     info: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        where = f"controller {self.name}"
-        object.__setattr__(self, "measurements", tuple(self.measurements))
-        object.__setattr__(self, "commands", tuple(self.commands))
-        nc = int(np.shape(self.Ad)[0]) if np.ndim(self.Ad) == 2 else 0
-        ny, nu = len(self.measurements), len(self.commands)
-        shapes = {"Ad": (nc, nc), "Bd": (nc, ny), "Cd": (nu, nc), "Dd": (nu, ny)}
-        for key, shape in shapes.items():
-            object.__setattr__(self, key, _matrix(getattr(self, key), shape, key, where))
+        where = _check_law(self, ("Ad", "Bd", "Cd", "Dd"))
         if not (isinstance(self.sample_time, int | float) and self.sample_time > 0.0):
             raise InputError(f"sample_time must be positive [s], got {self.sample_time!r}",
                              where=where)
@@ -245,10 +246,8 @@ class SampledController:
         dt : float
             the simulation step [s] (unused).
         """
-        return KernelController(self.name, self.measurements, self.commands,
-                                float(self.sample_time), LAW_LINEAR,
-                                pack_linear(self.Ad, self.Bd, self.Cd, self.Dd),
-                                np.zeros(self.n_states))
+        return linear_law(self.name, self.Ad, self.Bd, self.Cd, self.Dd, self.measurements,
+                          self.commands, self.sample_time)
 
 
 def static_controller(name: str, gain: np.ndarray, measurements: Sequence[str],

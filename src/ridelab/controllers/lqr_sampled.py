@@ -92,6 +92,18 @@ def _check_stable(z: np.ndarray, what: str) -> None:
                                "sample time or design=continuous")
 
 
+def _dare(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray, s: np.ndarray | None,
+          what: str) -> np.ndarray:
+    """The discrete Riccati equation's stabilising solution, or a `ComputationError` naming
+    the design (``scipy.linalg.solve_discrete_are``)."""
+    try:
+        return scipy.linalg.solve_discrete_are(a, b, q, r, s=s)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise ComputationError(f"{what} failed: the discrete Riccati equation has no "
+                               f"stabilising solution ({exc}; are the modes observable and "
+                               "controllable?)") from exc
+
+
 def sampled_regulator(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray,
                       N: np.ndarray, Ts: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The sampled-data LQR: gain K of ``u[k] = -K x[k]`` (held over the sample) minimising
@@ -119,14 +131,11 @@ def sampled_regulator(A: np.ndarray, B: np.ndarray, Q: np.ndarray, R: np.ndarray
     W = _van_loan(F, Qc, Ts)
     Qd, Nd, Rd = W[:n, :n], W[:n, n:], W[n:, n:]
     Phi, Gamma = zoh(A, B, Ts)
-    try:
-        P = scipy.linalg.solve_discrete_are(Phi, Gamma, Qd, Rd, s=Nd)
-    except (np.linalg.LinAlgError, ValueError) as exc:
-        raise ComputationError(f"sampled LQR design at Ts = {Ts:g} s failed: the discrete "
-                               f"Riccati equation has no stabilising solution ({exc})") from exc
+    what = f"sampled LQR design at Ts = {Ts:g} s"
+    P = _dare(Phi, Gamma, Qd, Rd, Nd, what)
     K = np.linalg.solve(Rd + Gamma.T @ P @ Gamma, Gamma.T @ P @ Phi + Nd.T)
     z = np.linalg.eigvals(Phi - Gamma @ K)
-    _check_stable(z, f"sampled LQR design at Ts = {Ts:g} s")
+    _check_stable(z, what)
     return K, 0.5 * (P + P.T), z
 
 
@@ -155,15 +164,10 @@ def sampled_estimator(A: np.ndarray, C: np.ndarray, process: np.ndarray,
     Qd = _van_loan(A.T, process, Ts)  # ∫ e^(At) G W G' e^(A't) dt
     Rd = measurement / Ts
     Phi = scipy.linalg.expm(A * Ts)
-    try:
-        P = scipy.linalg.solve_discrete_are(Phi.T, C.T, Qd, Rd)
-    except (np.linalg.LinAlgError, ValueError) as exc:
-        raise ComputationError(f"sampled Kalman filter design at Ts = {Ts:g} s failed: the "
-                               f"discrete Riccati equation has no stabilising solution ({exc}; "
-                               "are the modes observable?)") from exc
+    what = f"sampled Kalman filter design at Ts = {Ts:g} s"
+    P = _dare(Phi.T, C.T, Qd, Rd, None, what)
     M = np.linalg.solve(C @ P @ C.T + Rd, C @ P).T
-    _check_stable(np.linalg.eigvals(Phi - Phi @ M @ C),
-                  f"sampled Kalman filter design at Ts = {Ts:g} s")
+    _check_stable(np.linalg.eigvals(Phi - Phi @ M @ C), what)
     return M, Phi @ M, 0.5 * (P + P.T)
 
 
