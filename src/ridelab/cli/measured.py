@@ -91,7 +91,7 @@ def compare_measured_cmd(
     signals' ISO 2631-1 values and their ratio."""
     import numpy as np
 
-    from ..metrics.comfort import evaluate_comfort
+    from ..metrics.comfort import evaluate_comfort, settled_samples
     from ..metrics.weighting import settling_time
     from ..simulation import simulate
 
@@ -118,13 +118,13 @@ def compare_measured_cmd(
     # is too short for that is refused before the simulation.
     begin: Start = "rest" if start == "rest" else "unknown"
     try:
-        settling = settling_time(weighting)
+        settling_time(weighting)  # a known weighting
     except InputError as exc:
         raise InputError(str(exc).removeprefix("weighting: "), where="--weighting") from None
-    if begin == "unknown" and steps - math.ceil(settling * fs) < 2:
-        raise InputError(f"record of {steps / fs:g} s is too short for --start unknown: the "
-                         f"first {settling:.3g} s are the {weighting} filter's settling time "
-                         "(ISO 8041)", where=str(measured))
+    try:
+        settled_samples(steps, fs, weighting, begin)
+    except InputError as exc:
+        raise InputError(str(exc).partition(": ")[2], where=str(measured)) from None
     dt = record.step / substeps
     duration = record.step * (steps - 1)
     with stage(f"simulating {car.name} for {duration:.3g} s", quiet=quiet or json):

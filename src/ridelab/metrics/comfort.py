@@ -34,7 +34,8 @@ from .weighting import _canonical, _check_fs, check_sample_rate, settling_time, 
 
 __all__ = [
     "COMFORT_BANDS", "BasicMethodCheck", "ComfortResult", "check_basic_method", "comfort_label",
-    "comfort_reactions", "crest_factor", "evaluate_comfort", "mtvv", "running_rms", "vdv",
+    "comfort_reactions", "crest_factor", "evaluate_comfort", "mtvv", "running_rms",
+    "settled_samples", "vdv",
     "vector_sum", "weighted_rms", "weighted_signal",
 ]
 
@@ -69,6 +70,26 @@ def _signal(a: ArrayLike, where: str = "a") -> FloatArray:
     if not np.all(np.isfinite(x)):
         raise InputError("signal contains NaN or infinite values", where=where)
     return x
+
+
+def settled_samples(n: int, fs: float, weighting: str = "Wk",
+                    start: Start = "unknown") -> int:
+    """Samples left out at the start of a record of ``n`` samples: the weighting's settling
+    time, or 0 from rest; an `InputError` for a record too short to keep two samples, an
+    unknown weighting or start (checked before any filtering, e.g. before a simulation).
+
+    Parameters
+    ----------
+    n : int
+        samples in the record [-].
+    fs : float
+        sampling rate [Hz].
+    weighting : str
+        one of `WEIGHTINGS`.
+    start : {"unknown", "rest"}
+        as in `weighted_signal`.
+    """
+    return _settled_samples(n, fs, _canonical(weighting), start)
 
 
 def _settled_samples(n: int, fs: float, weighting: str, start: Start) -> int:
