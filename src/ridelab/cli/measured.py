@@ -27,6 +27,7 @@ if TYPE_CHECKING:
     import numpy as np
     from numpy.typing import NDArray
 
+    from ..linear import LinearModel
     from ..metrics.comfort import Start
 
 MAX_STEPS = 20_000_000
@@ -38,10 +39,11 @@ this (the default step of ``simulate``), and the simulated signal is taken at th
 samples."""
 
 
-def default_signal(names: tuple[str, ...]) -> str:
-    """The first seat's vertical acceleration, else the body's heave acceleration."""
-    seats = [n for n in names if n.startswith("seat.") and n.endswith(".a")]
-    return seats[0] if seats else "body.a"
+def default_signal(model: LinearModel) -> str:
+    """The first seat's vertical acceleration, else the body's heave acceleration (asked of
+    the model's catalogue)."""
+    seats = model.signals("seat.a", kind="output")
+    return seats[0].name if seats else "body.a"
 
 
 def plot_overlay(time: NDArray[np.float64], measured: NDArray[np.float64],
@@ -128,7 +130,7 @@ def compare_measured_cmd(
     dt = record.step / substeps
     duration = record.step * (steps - 1)
     with stage(f"simulating {car.name} for {duration:.3g} s", quiet=quiet or json):
-        chosen = signal if signal is not None else default_signal(car.linear_model().outputs)
+        chosen = signal if signal is not None else default_signal(car.linear_model())
         res = simulate(car, road=road, speed=v, duration=duration, dt=dt,
                        controller=controller, outputs=[chosen])
     a_sim = np.asarray(res[chosen])[::substeps][:steps]

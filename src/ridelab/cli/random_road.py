@@ -91,8 +91,8 @@ def rms_cmd(
                  "the two agree within ~2 % on the sedan, at coarser sample times the "
                  "sampled loop can be far worse (ridelab simulate runs it sampled)")
     weights = {} if weighting == "none" else {
-        o: weighting for o in model.outputs
-        if o.endswith(".a") and o.split(".")[0] in ("seat", "head", "floor")}
+        s.name: weighting
+        for s in model.signals(("floor.a", "seat.a", "head.a"), kind="output")}
     fn = covariance_rms if method == "covariance" else spectral_rms
     # a closed loop is a LinearModel: it needs the car's wheel positions
     wheels = vehicle_wheels(car) if target is not car else None
